@@ -1,0 +1,80 @@
+"""Golden summaries: each case's CI-sized run, stored with how it was made, and one tolerance table.
+
+A golden file ``tests/golden/CASE.json`` holds the case's ``summary.json`` values of
+a small run (``overrides`` are ``--set`` paths, ``params`` are ``--param``
+keywords) plus the command, git commit, device, precision and package versions
+that produced it, and the reason it was (re)generated.  ``tools/regolden.py``
+writes them; ``tests/test_golden.py`` reruns each and compares with
+:data:`TOLERANCES`.
+
+The tolerance table is per quantity kind (picked from the summary key's unit
+and name).  An unexplained difference is a bug: a change that moves a golden
+on purpose regenerates it with ``--why``.
+"""
+from __future__ import annotations
+
+import math
+import re
+from dataclasses import dataclass
+
+
+@dataclass(frozen=True)
+class Tolerance:
+    kind: str
+    rtol: float
+    atol: float
+    why: str
+
+
+#: First match wins: (kind, pattern on the summary key or None, only for cases with a coating, tolerance).
+TOLERANCES: list[tuple[str, str | None, bool, Tolerance]] = [
+    ("count", r"(^steps$|_count$|^floors?_|_floors$|substeps$|^particles$|conversions|events)", False,
+     Tolerance("count", 0.0, 0.0, "integers: a count that moves means the run took another path")),
+    ("mpm", None, True,
+     Tolerance("mpm", 1e-9, 1e-30,
+               "any value of a case with a coating: Taichi's CPU backend adds the particle-to-grid "
+               "scatter with atomics in thread order, so float64 MPM runs differ in the last bits from "
+               "run to run (measured 2e-15 relative on taylor_bar_copper, two threads); two-way "
+               "coupling carries that into the fluid values. 1e-9 leaves room for the few hundred "
+               "sub-steps of a CI-sized run to amplify it")),
+    ("default", None, False,
+     Tolerance("default", 1e-12, 1e-300,
+               "float64 CPU runs of deterministic code (Warp's CPU backend runs a kernel on one "
+               "thread, numpy and scipy are deterministic): a pure refactor reproduces them to "
+               "round-off")),
+]
+
+
+def tolerance_for(key: str, has_coating: bool = False) -> Tolerance:
+    for _kind, pattern, coating_only, tol in TOLERANCES:
+        if pattern is not None and not re.search(pattern, key):
+            continue
+        if coating_only and not has_coating:
+            continue
+        return tol
+    raise LookupError(key)  # unreachable: the last row matches everything
+
+
+def compare(golden: dict[str, dict], now: dict[str, dict], has_coating: bool = False) -> list[str]:
+    """Every difference between two summaries ({key: {'value', 'unit'}}) beyond its tolerance."""
+    problems = []
+    for key in sorted(set(golden) | set(now)):
+        if key not in now:
+            problems.append(f"{key}: in the golden, missing now")
+            continue
+        if key not in golden:
+            problems.append(f"{key}: new key (value {now[key].get('value')!r}); regenerate the golden")
+            continue
+        g, n = golden[key], now[key]
+        if g.get("unit") != n.get("unit"):
+            problems.append(f"{key}: unit {g.get('unit')!r} -> {n.get('unit')!r}")
+        gv, nv = g.get("value"), n.get("value")
+        if gv is None or nv is None:  # non-finite values are stored as null
+            if (gv is None) != (nv is None):
+                problems.append(f"{key}: {gv!r} -> {nv!r}")
+            continue
+        tol = tolerance_for(key, has_coating)
+        if not math.isclose(float(nv), float(gv), rel_tol=tol.rtol, abs_tol=tol.atol):
+            rel = abs(nv - gv) / max(abs(gv), 1e-300)
+            problems.append(f"{key}: {gv!r} -> {nv!r} (rel {rel:.2e} > {tol.rtol:g}, kind {tol.kind}: {tol.why})")
+    return problems
