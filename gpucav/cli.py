@@ -1,4 +1,4 @@
-"""Command line: ``gpucav run | list | bench | info``.
+"""Command line: ``gpucav run | show | list | bench | info``.
 
 Exit codes: 0 success, 2 bad input (nothing written), 3 the run blew up
 (a checkpoint is written), 1 anything unexpected.
@@ -11,7 +11,12 @@ import logging
 import sys
 from pathlib import Path
 
-from .schema import ConfigError
+from . import cases
+from .contracts import BlowUp
+from .device import DeviceError, DeviceKind, info, select
+from .io.atomic import write_json
+from .runner import run_case
+from .schema import ConfigError, flat_paths
 
 EXIT_BAD_INPUT = 2
 EXIT_BLOWUP = 3
@@ -34,6 +39,11 @@ def _parser() -> argparse.ArgumentParser:
     r.add_argument("--restart", default=None, metavar="CHECKPOINT", help="continue from an HDF5 checkpoint")
     r.add_argument("--no-progress", action="store_true", help="no progress bar")
     r.add_argument("-v", "--verbose", action="store_true")
+    sh = sub.add_parser("show", help="print the resolved case (after --set / --param) as dotted --set paths")
+    sh.add_argument("case", help="case name or path to a case .py file")
+    sh.add_argument("--set", dest="sets", action="append", default=[], metavar="a.b=value")
+    sh.add_argument("--param", dest="params", action="append", default=[], metavar="name=value")
+    sh.add_argument("--json", action="store_true", help="print the case as JSON instead")
     lp = sub.add_parser("list", help="list the cases with one-line descriptions")
     lp.add_argument("-v", "--verbose", action="store_true", help="also the case parameters (--param) and defaults")
     b = sub.add_parser("bench", help="benchmarks (grind time, particle-steps/s)")
@@ -52,8 +62,6 @@ def _bad(msg: str) -> int:
 
 
 def _select_device(kind: str):
-    from .device import DeviceError, DeviceKind, select
-
     allowed = [k.value for k in DeviceKind]
     if kind not in allowed:
         raise ConfigError(f"--device: {kind!r} is not allowed; allowed: {', '.join(allowed)}")
@@ -63,11 +71,11 @@ def _select_device(kind: str):
         raise ConfigError(str(e)) from None
 
 
-def cmd_run(a) -> int:
-    from . import cases
-    from .runner import run_case
-    from .simulation import BlowUp
+def _problems(e: ConfigError) -> str:
+    return "invalid case:\n  " + "\n  ".join(e.problems) if len(e.problems) > 1 else e.problems[0]
 
+
+def cmd_run(a) -> int:
     try:
         overrides = cases.parse_sets(a.sets)
         case = cases.build(a.case, overrides, a.params)
@@ -75,7 +83,7 @@ def cmd_run(a) -> int:
             raise ConfigError(f"--restart: no such checkpoint file: {a.restart}")
         device = _select_device(a.device)
     except ConfigError as e:
-        return _bad("invalid case:\n  " + "\n  ".join(e.problems) if len(e.problems) > 1 else e.problems[0])
+        return _bad(_problems(e))
     out = Path(a.out) if a.out else Path("runs") / case.name
     try:
         res = run_case(case, out, device, restart=a.restart, progress=not a.no_progress)
@@ -92,9 +100,21 @@ def cmd_run(a) -> int:
     return 0
 
 
-def cmd_list(_a) -> int:
-    from . import cases
+def cmd_show(a) -> int:
+    """The resolved case, one ``path = value`` line per field (the paths --set accepts)."""
+    try:
+        case = cases.build(a.case, cases.parse_sets(a.sets), a.params)
+    except ConfigError as e:
+        return _bad(_problems(e))
+    if a.json:
+        print(json.dumps(case.to_dict(), indent=2, default=str))
+        return 0
+    for path, value in flat_paths(case):
+        print(f"{path} = {json.dumps(value, default=str)}")
+    return 0
 
+
+def cmd_list(_a) -> int:
     items = cases.available()
     width = max((len(k) for k in items), default=0)
     for name, path in items.items():
@@ -134,15 +154,11 @@ def cmd_bench(a) -> int:
         return _bad(str(e))
     print(json.dumps(result, indent=2, default=str))
     if a.json:
-        from .io.atomic import write_json
-
         write_json(a.json, result)
     return 0
 
 
 def cmd_info(_a) -> int:
-    from .device import info
-
     for k, v in info().items():
         print(f"{k:>15}: {v}")
     return 0
@@ -152,7 +168,7 @@ def main(argv: list[str] | None = None) -> int:
     a = _parser().parse_args(argv)
     logging.basicConfig(level=logging.INFO if getattr(a, "verbose", False) else logging.WARNING,
                         format="%(levelname)s %(name)s: %(message)s")
-    return {"run": cmd_run, "list": cmd_list, "bench": cmd_bench, "info": cmd_info}[a.command](a)
+    return {"run": cmd_run, "show": cmd_show, "list": cmd_list, "bench": cmd_bench, "info": cmd_info}[a.command](a)
 
 
 if __name__ == "__main__":  # pragma: no cover

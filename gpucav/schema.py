@@ -19,6 +19,8 @@ from __future__ import annotations
 import dataclasses
 import difflib
 import enum
+import json
+import math
 import types
 import typing
 from typing import Any, Union, get_args, get_origin, get_type_hints
@@ -169,7 +171,12 @@ def to_dict(obj: Any) -> Any:
 
 
 def validate_tree(obj: Any, path: str = "") -> list[str]:
-    """Every problem in a dataclass tree, each prefixed with its dotted path."""
+    """Every problem in a dataclass tree, each prefixed with its dotted (``--set``) path.
+
+    Besides each section's own ``problems()``, every float is checked here: NaN
+    is refused everywhere, +-infinity too unless the field is listed in the
+    section's ``UNBOUNDED`` class attribute (where infinity means "no bound").
+    """
     out: list[str] = []
     if not dataclasses.is_dataclass(obj):
         return out
@@ -177,6 +184,7 @@ def validate_tree(obj: Any, path: str = "") -> list[str]:
     if callable(own):
         for msg in own():
             out.append(f"{path}.{msg}" if path else msg)
+    unbounded = getattr(type(obj), "UNBOUNDED", frozenset())
     for f in dataclasses.fields(obj):
         v = getattr(obj, f.name)
         sub = f"{path}.{f.name}" if path else f.name
@@ -185,42 +193,138 @@ def validate_tree(obj: Any, path: str = "") -> list[str]:
         elif isinstance(v, (list, tuple)):
             for i, item in enumerate(v):
                 if dataclasses.is_dataclass(item):
-                    out.extend(validate_tree(item, f"{sub}[{i}]"))
+                    out.extend(validate_tree(item, f"{sub}.{i}"))
+                else:
+                    out.extend(non_finite_problems(item, f"{sub}.{i}", f.name in unbounded))
+        else:
+            out.extend(non_finite_problems(v, sub, f.name in unbounded))
     return out
 
 
-def set_path(data: dict, dotted: str, raw: str, cls: type) -> None:
-    """Apply one ``--set a.b.c=value`` override to the nested dict ``data``.
+def non_finite_problems(value: Any, path: str, infinity_ok: bool = False) -> list[str]:
+    """A message if ``value`` (a number or nested tuple of numbers) holds NaN, or infinity where not allowed."""
+    if isinstance(value, (list, tuple)):
+        return [m for i, v in enumerate(value) for m in non_finite_problems(v, f"{path}.{i}", infinity_ok)]
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        return []
+    if math.isnan(value):
+        return [f"{path}: must be a number, got nan"]
+    if math.isinf(value) and not infinity_ok:
+        return [f"{path}: must be finite, got {value!r} (infinity means 'unbounded' only where the field says so)"]
+    return []
 
-    The path is checked against the dataclass tree of ``cls`` so that an unknown
-    field fails with a hint; a section that is currently ``None`` is created.
-    The raw string is stored; :func:`from_dict` converts it to the field type.
+
+def _strip_none(tp: Any) -> Any:
+    """``X | None`` -> X (a section or tuple that may be absent); other types unchanged."""
+    if _is_union(tp):
+        non_none = [a for a in get_args(tp) if a is not type(None)]
+        return non_none[0] if len(non_none) == 1 else tp
+    return tp
+
+
+def _element_type(tp: Any) -> Any | None:
+    """The element type of ``tuple[X, ...]`` / ``list[X]`` (None if ``tp`` is not a sequence)."""
+    tp = _strip_none(tp)
+    if get_origin(tp) not in (tuple, list):
+        return None
+    args = get_args(tp)
+    return args[0] if args else Any
+
+
+def _default_data(tp: Any) -> Any:
+    """Plain data of a section's defaults (for a section that is None in the case)."""
+    return to_dict(tp()) if dataclasses.is_dataclass(tp) else {}
+
+
+def set_path(data: dict, dotted: str, raw: str, cls: type) -> None:
+    """Apply one ``--set a.b.c=value`` override to the nested dict ``data`` (``cls``'s to_dict form).
+
+    Each key is checked against the dataclass tree of ``cls``: a field of a
+    section by name, an element of a tuple by index (``fluid.axes.0.cells``) or,
+    for a tuple of sections that have a ``name`` field, by name
+    (``fluid.materials.water.gamma``).  A wrong key fails naming the path and the
+    valid fields, indices or names.  A section that is currently ``None`` is
+    created from its defaults.  The raw string is stored (JSON-decoded when it
+    parses); :func:`from_dict` converts it to the field type.
     """
     keys = dotted.split(".")
-    node, tp = data, cls
+    if not all(keys):
+        raise ConfigError(f"{dotted}: empty key in the path")
+    node: Any = data
+    tp: Any = cls
     for depth, key in enumerate(keys):
         here = ".".join(keys[: depth + 1])
-        if not (isinstance(tp, type) and dataclasses.is_dataclass(tp)):
-            raise ConfigError(f"{here}: '{'.'.join(keys[:depth])}' is not a section")
-        hints = get_type_hints(tp)
-        names = [f.name for f in dataclasses.fields(tp)]
-        if key not in names:
-            raise ConfigError(f"{here}: unknown field;{_hint(key, names)}")
-        sub_tp = hints[key]
-        if _is_union(sub_tp):
-            non_none = [a for a in get_args(sub_tp) if a is not type(None)]
-            sub_tp = non_none[0] if len(non_none) == 1 else sub_tp
-        if depth == len(keys) - 1:
-            node[key] = None if raw.lower() in ("none", "null") else _parse_scalar(raw)
+        parent = ".".join(keys[:depth]) or cls.__name__
+        last = depth == len(keys) - 1
+        tp = _strip_none(tp)
+        elem = _element_type(tp)
+        if isinstance(tp, type) and dataclasses.is_dataclass(tp):
+            hints = get_type_hints(tp)
+            names = [f.name for f in dataclasses.fields(tp)]
+            if key not in names:
+                raise ConfigError(f"{here}: unknown field;{_hint(key, names)}")
+            sub_tp = hints[key]
+            slot = key
+        elif elem is not None:
+            if not isinstance(node, list):
+                raise ConfigError(f"{here}: '{parent}' is empty (None); set it whole, e.g. {parent}=[...]")
+            slot = _element_slot(node, key, elem, here, parent)
+            sub_tp = elem
+        else:
+            raise ConfigError(f"{here}: '{parent}' is a value, not a section or a list")
+        if last:
+            node[slot] = None if raw.lower() in ("none", "null") else _parse_scalar(raw)
             return
-        if not isinstance(node.get(key), dict):
-            node[key] = {}
-        node, tp = node[key], sub_tp
+        child_tp = _strip_none(sub_tp)
+        child = node[slot] if isinstance(node, list) else node.get(slot)
+        if child is None or not isinstance(child, (dict, list)):
+            if _element_type(child_tp) is not None:
+                raise ConfigError(f"{'.'.join(keys[: depth + 2])}: '{here}' is empty (None); "
+                                  f"set it whole, e.g. {here}=[...]")
+            child = _default_data(child_tp)
+            node[slot] = child
+        node, tp = child, sub_tp
+
+
+def _element_slot(items: list, key: str, elem: Any, here: str, parent: str) -> int:
+    """Index of the element ``key`` (an index, or a name when the elements are named sections)."""
+    named = (isinstance(elem, type) and dataclasses.is_dataclass(elem)
+             and "name" in {f.name for f in dataclasses.fields(elem)})
+    labels = [str(i) for i in range(len(items))]
+    if named:
+        labels += [f"{item.get('name')!s}" for item in items if isinstance(item, dict)]
+    if key.lstrip("-").isdigit():
+        i = int(key)
+        if 0 <= i < len(items):
+            return i
+        raise ConfigError(f"{here}: index {i} out of range; '{parent}' has {len(items)} elements "
+                          f"(valid: {', '.join(labels) or 'none'})")
+    if named:
+        hits = [i for i, item in enumerate(items) if isinstance(item, dict) and item.get("name") == key]
+        if len(hits) == 1:
+            return hits[0]
+        if len(hits) > 1:
+            raise ConfigError(f"{here}: {len(hits)} elements of '{parent}' are named {key!r}; use an index "
+                              f"({', '.join(map(str, hits))})")
+    raise ConfigError(f"{here}: no element {key!r} in '{parent}';{_hint(key, labels)}")
+
+
+def flat_paths(obj: Any, prefix: str = "") -> list[tuple[str, Any]]:
+    """Every leaf of a dataclass tree as (dotted --set path, value); tuple elements by index."""
+    out: list[tuple[str, Any]] = []
+    if dataclasses.is_dataclass(obj):
+        for f in dataclasses.fields(obj):
+            out += flat_paths(getattr(obj, f.name), f"{prefix}.{f.name}" if prefix else f.name)
+    elif isinstance(obj, (list, tuple)) and obj and any(dataclasses.is_dataclass(v) or isinstance(v, (list, tuple))
+                                                       for v in obj):
+        for i, v in enumerate(obj):
+            out += flat_paths(v, f"{prefix}.{i}")
+    else:
+        out.append((prefix, to_dict(obj)))
+    return out
 
 
 def _parse_scalar(raw: str) -> Any:
-    import json
-
     try:
         return json.loads(raw)
     except ValueError:
@@ -239,5 +343,6 @@ def in_range(value: float, name: str, lo: float, hi: float, unit: str = "") -> l
     return [f"{name}: must be in [{lo}, {hi}] {unit}, got {value!r}".replace("  ", " ")]
 
 
-__all__ = ["ConfigError", "convert", "from_dict", "to_dict", "validate_tree", "set_path", "positive", "in_range"]
+__all__ = ["ConfigError", "convert", "from_dict", "to_dict", "validate_tree", "set_path", "flat_paths", "positive",
+           "in_range", "non_finite_problems"]
 _ = typing  # keep typing importable for forward references in sections

@@ -15,46 +15,16 @@ from __future__ import annotations
 import logging
 import math
 from dataclasses import dataclass, field
-from typing import Any, Callable, Protocol
+from typing import Any, Callable
 
 import numpy as np
 
+from .bubble.adapter import make_module as make_bubble
 from .config import Case
+from .contracts import BlowUp, Module, WallLoad  # noqa: F401  (WallLoad: re-export until the tests move)
+from .fluid.adapter import make_module as make_fluid
 
 log = logging.getLogger(__name__)
-
-
-class BlowUp(RuntimeError):
-    """Non-finite or non-physical state: carries where and when it happened."""
-
-    def __init__(self, module: str, step: int, t: float, where: str, what: str):
-        self.module, self.step, self.t, self.where, self.what = module, step, t, where, what
-        self.checkpoint: str | None = None
-        super().__init__(f"{module}: {what} at step {step}, t = {t:.6e} s, {where}")
-
-
-class Module(Protocol):
-    """What the loop needs from a physics module (adapters live beside each solver)."""
-
-    name: str
-
-    def max_dt(self, t: float) -> float:
-        """Largest stable/accurate step from time t [s] (math.inf if unlimited)."""
-
-    def step(self, t: float, dt: float) -> None:
-        """Advance from t to t + dt; raise BlowUp on a non-physical state."""
-
-    def sample(self, t: float) -> dict[str, float]:
-        """Scalars recorded in series.h5 at output samples (units in ``units``)."""
-
-    def state_dict(self) -> dict[str, np.ndarray]:
-        """Everything needed to continue exactly (checkpoint)."""
-
-    def load_state_dict(self, state: dict[str, np.ndarray]) -> None:
-        ...
-
-    def summary(self, series: dict[str, np.ndarray]) -> dict[str, tuple[float, str]]:
-        """Named scalar results {name: (value, unit)} for summary.json."""
 
 
 @dataclass
@@ -238,30 +208,11 @@ class Simulation:
             m.load_state_dict({k[len(prefix):]: v for k, v in state.items() if k.startswith(prefix)})
 
 
-@dataclass
-class WallLoad:
-    """The fluid's wall-pressure map handed to the coating every fluid step.
-
-    ``coords`` are the cell-centre coordinates along the wall [m] (one array in
-    axisymmetric/planar 2D: r or x; two arrays in 3D: x, y); ``pressure`` has
-    shape ``tuple(len(c) for c in coords)`` [Pa]; ``geometry`` is
-    'axisymmetric', 'planar' or '3d'.  Arrays are host numpy: the exchange goes
-    through this one type so that a zero-copy path can replace it later.
-    """
-
-    coords: tuple[np.ndarray, ...]
-    pressure: np.ndarray
-    geometry: str
-    t: float = 0.0
-
-
 def build_simulation(case: Case, device: Any) -> Simulation:
     """Create the adapters for every module the case switches on."""
     modules: list[Any] = []
     fluid = coating = bem = None
     if case.fluid is not None:
-        from .fluid import make_module as make_fluid
-
         fluid = make_fluid(case, device)
         modules.append(fluid)
     if case.bem is not None:
@@ -275,8 +226,6 @@ def build_simulation(case: Case, device: Any) -> Simulation:
         coating = make_coating(case, device)
         modules.append(coating)
     if case.bubble is not None:
-        from .bubble import SphericalBubbleModule
-
-        modules.append(SphericalBubbleModule(case))
+        modules.append(make_bubble(case, device))
     handoff = bool(fluid is not None and bem is not None and getattr(case.bem, "handoff_to_fluid", False))
     return Simulation(case=case, modules=modules, fluid=fluid, coating=coating, bem=bem, handoff=handoff)

@@ -5,9 +5,10 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from gpucav.bubble import (SphericalBubble, BubbleParams, driving_pressure, minnaert_frequency, rayleigh_time,
-                           rp_energy)
-from gpucav.config import BubbleModel, DriveKind, DrivingPressure, LiquidConfig, SphericalBubbleConfig
+from gpucav.bubble import SphericalBubble, BubbleParams, minnaert_frequency, rayleigh_time, rp_energy
+from gpucav.bubble.options import BubbleModel, SphericalBubbleConfig
+from gpucav.config import LiquidConfig
+from gpucav.driving import DriveKind, DrivingPressure, driving_pressure
 
 
 def _run(bubble, liquid, driving, t_end, n=200):

@@ -9,8 +9,9 @@ from __future__ import annotations
 import enum
 import math
 from dataclasses import dataclass, field
+from typing import ClassVar
 
-from ..materials import Eos
+from ..materials import Eos, ideal_gas, stiffened_gas, tillotson
 from ..schema import in_range, positive
 
 
@@ -129,13 +130,11 @@ class MaterialConfig:
 
     def resolve(self):
         """The Mie-Grueneisen constants (gpucav.materials.MieGruneisen) of this material."""
-        from .. import materials as m
-
         if self.eos == Eos.IDEAL_GAS:
-            return m.ideal_gas(self.gamma, **({} if self.p_min is None else {"p_min": self.p_min}))
+            return ideal_gas(self.gamma, **({} if self.p_min is None else {"p_min": self.p_min}))
         if self.eos == Eos.STIFFENED_GAS:
-            return m.stiffened_gas(self.gamma, self.p_inf, self.p_min)
-        return m.tillotson(self.omega, self.A, self.B, self.C, self.e0, self.p0, self.rho0,
+            return stiffened_gas(self.gamma, self.p_inf, self.p_min)
+        return tillotson(self.omega, self.A, self.B, self.C, self.e0, self.p0, self.rho0,
                            **({} if self.p_min is None else {"p_min": self.p_min}))
 
 
@@ -157,9 +156,11 @@ class RegionState:
 class Layer:
     """Cells whose centre coordinate along ``axis`` lies in [lo, hi) take ``state``."""
 
+    UNBOUNDED: ClassVar[frozenset[str]] = frozenset({"lo", "hi"})  # fields where +-inf means "no bound"
+
     axis: int = 0
-    lo: float = -math.inf  # [m]
-    hi: float = math.inf  # [m]
+    lo: float = -math.inf  # [m] (-inf: unbounded)
+    hi: float = math.inf  # [m] (inf: unbounded)
     state: RegionState = field(default_factory=RegionState)
 
 
@@ -191,6 +192,8 @@ class InitialConfig:
 class BoundaryConfig:
     """Boundary kind of each grid side (unused sides of 1D/2D grids are ignored)."""
 
+    UNBOUNDED: ClassVar[frozenset[str]] = frozenset({"inflow_radius"})  # inf means "no bound"
+
     x_lo: Boundary = Boundary.EXTRAPOLATION
     x_hi: Boundary = Boundary.EXTRAPOLATION
     y_lo: Boundary = Boundary.EXTRAPOLATION
@@ -200,7 +203,7 @@ class BoundaryConfig:
     inflow_state: RegionState = field(default_factory=RegionState)  # material/density/pressure of inflow
     inflow_speed: float = 0.0  # peak inflow normal speed into the domain [m/s]
     inflow_profile: Profile = Profile.UNIFORM
-    inflow_radius: float = math.inf  # profile radius about the inflow side's origin [m]
+    inflow_radius: float = math.inf  # profile radius about the inflow side's origin [m] (inf: unbounded)
     # far field: None = plane characteristic condition (exact at normal incidence only); a point (one
     # coordinate per axis; r-z: (0, z0) on the axis) = radiation condition for waves leaving that point
     # (spherical in 3D / r-z, cylindrical in planar 2D; kernels/fluid/boundary.py): set it to the bubble
@@ -321,6 +324,25 @@ class FluidConfig:
         return p
 
 
+def wall_side(cfg: FluidConfig) -> str | None:
+    """The configured wall side (``probes.wall_side``), else the first side whose kind is a wall, else None."""
+    if cfg.probes.wall_side is not None:
+        return cfg.probes.wall_side
+    for side in SIDES[: 2 * cfg.dim]:
+        if cfg.boundaries.kind(side) in (Boundary.WALL, Boundary.NO_SLIP_WALL):
+            return side
+    return None
+
+
+def check_case(case) -> list[str]:
+    """Cross-section checks of a Case (duck-typed: reads ``case.fluid`` and ``case.coating``).
+
+    The fluid needs a wall side when a coating reads its wall pressures."""
+    if getattr(case, "fluid", None) is None or getattr(case, "coating", None) is None:
+        return []
+    return [] if wall_side(case.fluid) else ["fluid.boundaries: the coating needs a 'wall' side for the wall-pressure map"]
+
+
 __all__ = ["FluidConfig", "Geometry", "Riemann", "Limiter", "TimeScheme", "Boundary", "Profile", "AxisConfig",
            "MaterialConfig", "RegionState", "Layer", "Ellipsoid", "InitialConfig", "BoundaryConfig", "ProbeConfig",
-           "SIDES", "AXIS_NAMES", "Report"]
+           "SIDES", "AXIS_NAMES", "Report", "WallPressure", "wall_side", "check_case"]

@@ -30,43 +30,11 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.integrate import solve_ivp
 
-from .config import BubbleModel, Case, DriveKind, DrivingPressure, LiquidConfig, SphericalBubbleConfig
+from ..contracts import BlowUp
+from ..driving import DrivingPressure, driving_breakpoints, driving_pressure
+from .options import BubbleModel, SphericalBubbleConfig
 
 RAYLEIGH_FACTOR = 0.914681  # t_c = 0.914681 R0 sqrt(rho / dp) (Rayleigh 1917)
-
-
-# ----------------------------------------------------------- driving pressure
-def driving_pressure(drv: DrivingPressure, t):
-    """p_inf(t) [Pa] for scalar or array t [s]."""
-    t = np.asarray(t, dtype=float)
-    k = drv.kind
-    if k == DriveKind.CONSTANT:
-        p = np.full_like(t, drv.p0)
-    elif k == DriveKind.STEP:
-        p = np.where(t < drv.t0, drv.p0, drv.p1)
-    elif k == DriveKind.RAMP:
-        s = np.clip((t - drv.t0) / (drv.t1 - drv.t0), 0.0, 1.0)
-        p = drv.p0 + (drv.p1 - drv.p0) * s
-    elif k == DriveKind.PULSE:
-        p = np.where((t >= drv.t0) & (t < drv.t1), drv.p1, drv.p0)
-    elif k == DriveKind.SINE:
-        p = np.where(t < drv.t0, drv.p0, drv.p0 + drv.amplitude * np.sin(2 * np.pi * drv.frequency * (t - drv.t0)))
-    elif k == DriveKind.TABLE:
-        p = np.interp(t, drv.table_t, drv.table_p)
-    else:  # pragma: no cover - enum is closed
-        raise ValueError(f"driving.kind: unsupported {k!r}")
-    return float(p) if p.ndim == 0 else p
-
-
-def driving_breakpoints(drv: DrivingPressure) -> list[float]:
-    """Times where p_inf(t) or its slope jumps: the integrator restarts there."""
-    if drv.kind in (DriveKind.STEP, DriveKind.SINE):
-        return [drv.t0]
-    if drv.kind in (DriveKind.RAMP, DriveKind.PULSE):
-        return [drv.t0, drv.t1]
-    if drv.kind == DriveKind.TABLE:
-        return list(drv.table_t)
-    return []
 
 
 # ------------------------------------------------------------ bubble physics
@@ -87,7 +55,7 @@ class BubbleParams:
     p_ref: float
 
     @classmethod
-    def from_case(cls, bubble: SphericalBubbleConfig, liquid: LiquidConfig, p_ref: float) -> "BubbleParams":
+    def from_case(cls, bubble: SphericalBubbleConfig, liquid, p_ref: float) -> "BubbleParams":
         pv = liquid.vapor_pressure if bubble.include_vapor else 0.0
         sigma = liquid.surface_tension if bubble.include_surface_tension else 0.0
         mu = liquid.viscosity if bubble.include_viscosity else 0.0
@@ -180,7 +148,7 @@ def rayleigh_time(R0: float, dp: float, rho: float) -> float:
 class SphericalBubble:
     """Integrates one bubble piecewise; keeps the R extrema it meets."""
 
-    def __init__(self, bubble: SphericalBubbleConfig, liquid: LiquidConfig, driving: DrivingPressure):
+    def __init__(self, bubble: SphericalBubbleConfig, liquid, driving: DrivingPressure):
         self.cfg, self.driving = bubble, driving
         self.prm = BubbleParams.from_case(bubble, liquid, p_ref=driving_pressure(driving, 0.0))
         accel = {
@@ -239,8 +207,6 @@ class SphericalBubble:
             return
         self.y = sol.y[:, -1].copy()
         if not np.all(np.isfinite(self.y)) or self.y[0] <= 0:
-            from .simulation import BlowUp
-
             raise BlowUp("bubble", -1, b, "bubble wall", f"non-physical state R={self.y[0]!r}")
 
     def first_max_and_collapse(self):
@@ -248,58 +214,3 @@ class SphericalBubble:
         mx = next(((t, R) for t, R, s in self.extrema if s > 0), (math.nan, math.nan))
         mn = next(((t, R) for t, R, s in self.extrema if s < 0 and t > mx[0]), (math.nan, math.nan))
         return mx[0], mx[1], mn[0], mn[1]
-
-
-class SphericalBubbleModule:
-    """Adapter for Simulation (see gpucav/simulation.py)."""
-
-    name = "bubble"
-    units = {"R": "m", "Rdot": "m/s", "p_inf": "Pa", "p_gas": "Pa", "p_wall": "Pa"}
-
-    def __init__(self, case: Case):
-        self.case = case
-        self.solver = SphericalBubble(case.bubble, case.liquid, case.driving)
-
-    def max_dt(self, t: float) -> float:
-        return math.inf
-
-    def step(self, t: float, dt: float) -> None:
-        self.solver.advance(t, dt)
-
-    def sample(self, t: float) -> dict[str, float]:
-        R, Rdot = self.solver.y
-        prm = self.solver.prm
-        return {"R": R, "Rdot": Rdot, "p_inf": driving_pressure(self.case.driving, t),
-                "p_gas": float(prm.gas_pressure(R)), "p_wall": float(prm.wall_pressure(R, Rdot))}
-
-    def state_dict(self) -> dict[str, np.ndarray]:
-        ext = np.array(self.solver.extrema, dtype=float).reshape(-1, 3)
-        col = np.nan if self.solver.collapsed_at is None else self.solver.collapsed_at
-        return {"y": self.solver.y.copy(), "extrema": ext, "collapsed_at": np.array(col)}
-
-    def load_state_dict(self, state: dict[str, np.ndarray]) -> None:
-        self.solver.y = np.asarray(state["y"], dtype=float).copy()
-        self.solver.extrema = [tuple(map(float, r)) for r in np.asarray(state["extrema"]).reshape(-1, 3)]
-        col = float(state["collapsed_at"])
-        self.solver.collapsed_at = None if math.isnan(col) else col
-
-    def summary(self, series: dict[str, np.ndarray]) -> dict[str, tuple[float, str]]:
-        s = self.solver
-        t_max, R_max, t_min, R_min = s.first_max_and_collapse()
-        out: dict[str, tuple[float, str]] = {"p_gas0": (s.prm.p_gas0, "Pa")}
-        if math.isfinite(R_max):
-            out.update({"R_max": (R_max, "m"), "t_R_max": (t_max, "s"),
-                        "p_gas_at_R_max": (float(s.prm.gas_pressure(R_max)), "Pa")})
-        if math.isfinite(R_min):
-            out.update({"t_first_collapse": (t_min, "s"), "R_min": (R_min, "m")})
-        if s.collapsed_at is not None:
-            dp = driving_pressure(self.case.driving, s.collapsed_at) - s.prm.p_vapor
-            t_ray = rayleigh_time(self.case.bubble.R0, dp, s.prm.rho)
-            out.update({"t_collapse": (s.collapsed_at, "s"), "t_rayleigh": (t_ray, "s"),
-                        "t_collapse_over_t_rayleigh": (s.collapsed_at / t_ray, "1")})
-        return out
-
-    def plots(self, out_dir, series):
-        from .io.plots import plot_bubble_history
-
-        return [plot_bubble_history(out_dir / "bubble_R_p.png", series, title=self.case.name)]
