@@ -1,7 +1,10 @@
 """Finding and building cases: ``cases/NAME.py`` exposing ``make_case(**overrides)``."""
 from __future__ import annotations
 
+import difflib
 import importlib.util
+import inspect
+import json
 import os
 from pathlib import Path
 from types import ModuleType
@@ -27,8 +30,6 @@ def load_module(name_or_path: str) -> ModuleType:
     if not (p.suffix == ".py" and p.is_file()):
         cases = available()
         if name_or_path not in cases:
-            import difflib
-
             close = difflib.get_close_matches(name_or_path, list(cases), n=1)
             hint = f" (did you mean '{close[0]}'?)" if close else ""
             raise ConfigError(f"case: '{name_or_path}' not found{hint}; available: {', '.join(cases) or 'none'}")
@@ -52,8 +53,6 @@ def apply_overrides(case: Case, overrides: dict[str, object] | None = None) -> C
 
 
 def _json(value) -> str:
-    import json
-
     return json.dumps(value)
 
 
@@ -70,8 +69,6 @@ def parse_sets(items: list[str]) -> dict[str, str]:
 
 def case_parameters(mod: ModuleType) -> dict[str, object]:
     """The named keyword parameters of a case file's make_case and their defaults (not **overrides)."""
-    import inspect
-
     sig = inspect.signature(mod.make_case)
     return {n: p.default for n, p in sig.parameters.items()
             if p.kind in (p.POSITIONAL_OR_KEYWORD, p.KEYWORD_ONLY) and p.default is not inspect.Parameter.empty}
@@ -79,8 +76,6 @@ def case_parameters(mod: ModuleType) -> dict[str, object]:
 
 def _coerce_param(name: str, text: str, default: object) -> object:
     """A --param value as the type of the parameter's default (bool, int, float or str)."""
-    import json
-
     try:
         if isinstance(default, bool):
             low = text.strip().lower()
@@ -105,8 +100,6 @@ def parse_params(mod: ModuleType, items: list[str] | dict[str, str]) -> dict[str
     out, problems = {}, []
     for k, v in pairs.items():
         if k not in known:
-            import difflib
-
             close = difflib.get_close_matches(k, list(known), n=1)
             hint = f" (did you mean '{close[0]}'?)" if close else ""
             problems.append(f"--param {k}: not a parameter of this case{hint}; "

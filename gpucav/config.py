@@ -18,8 +18,14 @@ from .schema import ConfigError, from_dict, in_range, positive, to_dict, validat
 from .driving import DriveKind, DrivingPressure
 from .bubble.options import BubbleModel, SphericalBubbleConfig
 from .fluid.options import FluidConfig
+from .fluid.options import check_case as check_fluid
 from .coating.options import CoatingConfig
+from .coating.options import check_case as check_coating
 from .bem.options import BemConfig
+from .bem.options import check_case as check_bem
+
+#: each module's cross-section checks (in its options.py), run by Case.validate once every section is valid
+CROSS_SECTION_CHECKS = (check_fluid, check_bem, check_coating)
 
 
 class Precision(str, enum.Enum):
@@ -111,10 +117,8 @@ class Case:
         if not any((self.bubble, self.fluid, self.bem, self.coating)):
             p.append("case: no module is switched on (set bubble, fluid, bem or coating)")
         if not p:  # cross-section checks assume each section is valid on its own
-            from . import bem, coating, fluid
-
-            for module in (fluid, bem, coating):
-                p += module.check_case(self)
+            for check in CROSS_SECTION_CHECKS:
+                p += check(self)
         return p
 
     def checked(self) -> "Case":

@@ -8,7 +8,13 @@ from __future__ import annotations
 import enum
 import functools
 import logging
+import platform
 from dataclasses import dataclass
+from importlib.metadata import version
+
+import numpy
+import taichi as ti
+import warp as wp
 
 log = logging.getLogger(__name__)
 
@@ -38,8 +44,6 @@ class Device:
 
 @functools.lru_cache(maxsize=None)
 def _warp():
-    import warp as wp
-
     wp.config.log_level = wp.LOG_WARNING  # no start-up banner; warnings still shown
     wp.init()
     return wp
@@ -76,8 +80,6 @@ def init_taichi(device: Device, *, default_fp: str = "float64", **kwargs) -> Non
     made before become invalid), so modules call this before building fields.
     """
     global _taichi_arch
-    import taichi as ti
-
     key = f"{device.kind.value}:{default_fp}"
     if _taichi_arch == key:
         return
@@ -89,10 +91,6 @@ def init_taichi(device: Device, *, default_fp: str = "float64", **kwargs) -> Non
 
 def info() -> dict[str, str]:
     """Versions and devices, for `gpucav info` and case.json."""
-    import platform
-
-    import numpy
-
     out = {"python": platform.python_version(), "numpy": numpy.__version__}
     try:
         wp = _warp()
@@ -101,8 +99,6 @@ def info() -> dict[str, str]:
     except Exception as e:  # pragma: no cover
         out["warp"] = f"unavailable ({e})"
     try:
-        from importlib.metadata import version
-
         out["taichi"] = version("taichi")
     except Exception:  # pragma: no cover
         out["taichi"] = "unavailable"

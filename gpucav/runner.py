@@ -7,13 +7,16 @@ import math
 import subprocess
 import time
 from dataclasses import dataclass
+from importlib.metadata import PackageNotFoundError, version
 from pathlib import Path
 
 from . import __version__
 from .config import Case
 from .io import atomic, h5
+from .io.vtk import PvdWriter
 from .schema import ConfigError
-from .simulation import BlowUp, Simulation, build_simulation
+from .contracts import BlowUp
+from .simulation import Simulation, build_simulation
 
 log = logging.getLogger(__name__)
 
@@ -76,8 +79,6 @@ def run_case(case: Case, out_dir: str | Path, device, *, restart: str | Path | N
         meta["restarted_from"] = str(restart)
     atomic.write_json(out / "case.json", {"case": case.to_dict(), "run": meta})
 
-    from .io.vtk import PvdWriter
-
     pvd = PvdWriter(out)
     if restart is not None:
         pvd.scan_existing()
@@ -123,8 +124,6 @@ def _num(v):
 
 
 def _versions() -> dict[str, str]:
-    from importlib.metadata import PackageNotFoundError, version
-
     out = {}
     for pkg in ("warp-lang", "taichi", "numpy", "scipy", "h5py", "pyvista"):
         try:

@@ -19,9 +19,11 @@ from typing import Any, Callable
 
 import numpy as np
 
+from .bem.adapter import make_module as make_bem
 from .bubble.adapter import make_module as make_bubble
+from .coating.adapter import make_module as make_coating
 from .config import Case
-from .contracts import BlowUp, Module, WallLoad  # noqa: F401  (WallLoad: re-export until the tests move)
+from .contracts import BlowUp, Module
 from .fluid.adapter import make_module as make_fluid
 
 log = logging.getLogger(__name__)
@@ -71,7 +73,7 @@ class Simulation:
     """
 
     case: Case
-    modules: list[Any]
+    modules: list[Module]
     fluid: Any | None = None
     nuclei: Any | None = None
     particles: Any | None = None
@@ -210,19 +212,15 @@ class Simulation:
 
 def build_simulation(case: Case, device: Any) -> Simulation:
     """Create the adapters for every module the case switches on."""
-    modules: list[Any] = []
+    modules: list[Module] = []
     fluid = coating = bem = None
     if case.fluid is not None:
         fluid = make_fluid(case, device)
         modules.append(fluid)
     if case.bem is not None:
-        from .bem import make_module as make_bem
-
         bem = make_bem(case, device)
         modules.append(bem)
     if case.coating is not None:
-        from .coating import make_module as make_coating
-
         coating = make_coating(case, device)
         modules.append(coating)
     if case.bubble is not None:

@@ -6,10 +6,13 @@ from __future__ import annotations
 
 import contextlib
 import json
+import math
 import os
 import tempfile
 from pathlib import Path
 from typing import Iterator
+
+import numpy as np
 
 
 @contextlib.contextmanager
@@ -39,10 +42,6 @@ def write_json(path: str | os.PathLike, data) -> Path:
 
 
 def _json_default(obj):
-    import math
-
-    import numpy as np
-
     if isinstance(obj, np.generic):
         obj = obj.item()
     if isinstance(obj, float) and not math.isfinite(obj):

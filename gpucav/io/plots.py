@@ -9,6 +9,10 @@ import numpy as np
 from .atomic import atomic_path
 
 
+# matplotlib is imported inside the functions: the Agg backend must be chosen before pyplot loads, and
+# runs that make no plots (output.plots = false, benchmarks, GPU jobs) never pay for the import.
+
+
 def figure(*args, **kwargs):
     import matplotlib
 

@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import os
+import re
 from pathlib import Path
 from xml.sax.saxutils import quoteattr
 
@@ -46,8 +47,6 @@ class PvdWriter:
 
     def scan_existing(self) -> None:
         """On restart, pick up the frames already listed in the .pvd files."""
-        import re
-
         for pvd in self.out_dir.glob("*.pvd"):
             rows = re.findall(r'timestep="([^"]+)"[^>]*file="([^"]+)"', pvd.read_text())
             self.frames[pvd.stem] = [(float(t), f) for t, f in rows]
