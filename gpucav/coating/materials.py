@@ -32,10 +32,33 @@ this project can search; see each block below for the source of every number):
 from __future__ import annotations
 
 import dataclasses
+import enum
 import math
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
-from .options import MaterialConfig, MaterialModel, Preset
+import numpy as np
+
+if TYPE_CHECKING:  # options.py imports this file (the enums below); only the annotation needs it
+    from .options import MaterialConfig
+
+
+class MaterialModel(str, enum.Enum):
+    """Constitutive law (all on a Hencky / logarithmic-strain elastic core)."""
+
+    ELASTIC = "elastic"  # K, G
+    VISCOELASTIC = "viscoelastic"  # G(t) = G_inf + (G0 - G_inf) exp(-t/tau), eq. 30
+    JOHNSON_COOK = "johnson_cook"  # J2 plasticity, flow stress eq. 31-32, adiabatic heating
+
+
+class Preset(str, enum.Enum):
+    """Built-in constant sets (PRESETS below; each block gives its sources)."""
+
+    POLYUREA = "polyurea"  # Table 1 + Amirkhizi et al. 2006
+    VS = "vs"  # Table 1 "very soft": A, B, G ten times smaller than polyurea
+    AL7075 = "al7075"  # Al 7075-T6, Johnson-Cook constants of Brar et al. 2009
+    COPPER = "copper"  # OFHC copper, Johnson & Cook 1983
+    CUSTOM = "custom"  # every constant from the MaterialConfig fields (options.py)
 
 
 @dataclass(frozen=True)
@@ -75,8 +98,6 @@ class Constants:
 
     def relaxation_modulus(self, t):
         """G(t) of eq. 30 [Pa] (t in s, scalar or array)."""
-        import numpy as np
-
         return self.g_inf + (self.g0 - self.g_inf) * np.exp(-np.asarray(t) / self.tau)
 
 
@@ -145,7 +166,7 @@ _OPTIONAL_DEFAULTS = dict(jc_a=math.inf, jc_b=0.0, jc_n=1.0, jc_c=0.0, jc_m=1.0,
                           specific_heat=1000.0, g0=None, g_inf=None, tau=1.0)
 
 
-def resolve(cfg: MaterialConfig) -> Constants:
+def resolve(cfg: "MaterialConfig") -> Constants:
     """Merge preset and explicit fields; raise KeyError(name) for a missing constant."""
     base = dict(PRESETS[cfg.preset])
     for f in dataclasses.fields(cfg):
@@ -186,12 +207,11 @@ def resolve(cfg: MaterialConfig) -> Constants:
 
 def johnson_cook_flow_stress(c: Constants, eps_p, rate, temperature):
     """Eq. 31-32 with the rate bracket clamped (numpy twin of the kernel's function) [Pa]."""
-    import numpy as np
-
     eps_p = np.maximum(np.asarray(eps_p, dtype=float), 0.0)
     ratio = np.maximum(np.asarray(rate, dtype=float) / c.ref_strain_rate, c.rate_ratio_min)
     t_star = np.clip((np.asarray(temperature, dtype=float) - c.t_ref) / (c.t_melt - c.t_ref), 0.0, 1.0)
     return (c.jc_a + c.jc_b * eps_p ** c.jc_n) * (1.0 + c.jc_c * np.log(ratio)) * (1.0 - t_star ** c.jc_m)
 
 
-__all__ = ["Constants", "resolve", "PRESETS", "POLYUREA", "VS", "AL7075", "COPPER", "johnson_cook_flow_stress"]
+__all__ = ["MaterialModel", "Preset", "Constants", "resolve", "PRESETS", "POLYUREA", "VS", "AL7075", "COPPER",
+           "johnson_cook_flow_stress"]

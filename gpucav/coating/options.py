@@ -7,14 +7,20 @@ a pressure: a synthetic pulse p(r, t) = P_m f(r/dr) g(t) for stand-alone runs,
 or the fluid's wall-pressure map every fluid step.  With ``bottom = contact`` and
 an ``initial_velocity`` towards z = 0 the block is instead a free body thrown at a
 rigid wall (the Taylor impact test, cases/taylor_bar_copper.py).  All quantities SI.
+
+``MaterialModel`` and ``Preset`` are defined in materials.py (the preset tables
+are keyed by them) and re-exported here; ``check_case`` holds the checks that
+need other sections of the Case.
 """
 from __future__ import annotations
 
 import enum
 import math
 from dataclasses import dataclass, field
+from pathlib import Path
 
 from ..schema import in_range, positive
+from .materials import MaterialModel, Preset, resolve
 
 
 class Geometry(str, enum.Enum):
@@ -23,24 +29,6 @@ class Geometry(str, enum.Enum):
     AXISYMMETRIC = "axisymmetric"  # r-z, axis at r = 0 (hoop strain r/r0)
     PLANAR = "planar"  # plane strain x-y, symmetry plane at x = 0
     THREE_D = "3d"  # quarter domain, symmetry planes x = 0 and y = 0
-
-
-class MaterialModel(str, enum.Enum):
-    """Constitutive law (all on a Hencky / logarithmic-strain elastic core)."""
-
-    ELASTIC = "elastic"  # K, G
-    VISCOELASTIC = "viscoelastic"  # G(t) = G_inf + (G0 - G_inf) exp(-t/tau), eq. 30
-    JOHNSON_COOK = "johnson_cook"  # J2 plasticity, flow stress eq. 31-32, adiabatic heating
-
-
-class Preset(str, enum.Enum):
-    """Built-in constant sets (gpucav/coating/materials.py gives the sources)."""
-
-    POLYUREA = "polyurea"  # Table 1 + Amirkhizi et al. 2006
-    VS = "vs"  # Table 1 "very soft": A, B, G ten times smaller than polyurea
-    AL7075 = "al7075"  # Al 7075-T6, Johnson-Cook constants of Brar et al. 2009
-    COPPER = "copper"  # OFHC copper, Johnson & Cook 1983
-    CUSTOM = "custom"  # every constant from the fields below
 
 
 class Bottom(str, enum.Enum):
@@ -117,8 +105,6 @@ class MaterialConfig:
     failure_strain: float | None = None  # ... or when the max principal log strain >= this [-] (None: off)
 
     def problems(self) -> list[str]:
-        from .materials import resolve
-
         p: list[str] = []
         for name in ("density", "bulk_modulus", "shear_modulus", "g0", "g_inf", "tau", "specific_heat",
                      "t_melt", "failure_plastic_strain", "failure_strain"):
@@ -178,8 +164,6 @@ class LoadConfig:
             return []
         if not self.table_path:
             return ["table_path: source 'table' needs an HDF5 file with datasets t, r, p"]
-        from pathlib import Path
-
         if not Path(self.table_path).is_file():
             return [f"table_path: no such file {self.table_path!r}"]
         return []
@@ -235,5 +219,24 @@ class CoatingConfig:
         return p
 
 
-__all__ = ["CoatingConfig", "MaterialConfig", "LoadConfig", "Geometry", "MaterialModel", "Preset",
+def check_case(case) -> list[str]:
+    """Cross-section checks of the coating against the rest of the Case (duck-typed on ``case``).
+
+    Reads ``case.coating`` and ``case.fluid`` only; called by ``Case.validate``
+    once every section is valid on its own.
+    """
+    c = case.coating
+    if c is None:
+        return []
+    p: list[str] = []
+    if c.load.source == LoadSource.FLUID and case.fluid is None:
+        p.append("coating.load.source: 'fluid' needs a fluid section (or use 'synthetic')")
+    if c.load.coupling == Coupling.TWO_WAY and c.load.source != LoadSource.FLUID:
+        p.append("coating.load.coupling: 'two_way' needs load.source = 'fluid'")
+    if c.load.source == LoadSource.TABLE and c.geometry == Geometry.THREE_D:
+        p.append("coating.load.source: 'table' is implemented for the 2D models (axisymmetric, planar) only")
+    return p
+
+
+__all__ = ["check_case", "CoatingConfig", "MaterialConfig", "LoadConfig", "Geometry", "MaterialModel", "Preset",
            "Bottom", "Side", "LoadSource", "Spatial", "Temporal", "Coupling"]
