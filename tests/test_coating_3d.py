@@ -60,7 +60,7 @@ def test_3d_p_wave_and_absorbing_bottom(cpu_device):
 
 def test_3d_johnson_cook_pit_through_adapter(cpu_device):
     """A 3D polyurea layer under a 100 MPa pulse dents, yields and writes 3D VTK points."""
-    from gpucav.coating import make_module
+    from gpucav.coating.adapter import make_module
 
     cfg = CoatingConfig(geometry=Geometry.THREE_D, thickness=40e-6, width=60e-6, cells_across=4,
                         material=MaterialConfig(model=MaterialModel.JOHNSON_COOK, preset=Preset.POLYUREA),
@@ -79,9 +79,9 @@ def test_3d_johnson_cook_pit_through_adapter(cpu_device):
 def test_3d_wall_map_matches_synthetic_and_returns_velocity_map(cpu_device):
     """A uniform 3D WallLoad map over the full wall (all four quadrants) acts exactly like
     the uniform synthetic load; surface_velocity() comes back on the map's (x, y) grid."""
-    from gpucav.coating import make_module
+    from gpucav.coating.adapter import make_module
     from gpucav.coating.options import Coupling, LoadSource
-    from gpucav.simulation import WallLoad
+    from gpucav.contracts import WallLoad
 
     def case(source, coupling=Coupling.ONE_WAY):
         cfg = CoatingConfig(geometry=Geometry.THREE_D, thickness=40e-6, width=40e-6, cells_across=4,
@@ -110,7 +110,7 @@ def test_3d_quarter_domain_matches_axisymmetric(cpu_device):
     the 3D quarter domain and the r-z model must give the same centre deflection.
     Tolerance 3% on the peak (measured 1.4%: the outer boundary is a square in 3D
     and a circle in r-z, and 6 cells resolve the splines coarsely)."""
-    from gpucav.coating import make_module
+    from gpucav.coating.adapter import make_module
 
     peaks = []
     for geometry in (Geometry.AXISYMMETRIC, Geometry.THREE_D):

@@ -33,7 +33,7 @@ def test_validation_messages_name_the_field():
     msgs = bad_case.validate()
     assert any(m.startswith("coating.thickness:") for m in msgs)
     assert any(m.startswith("coating.cfl:") for m in msgs)
-    from gpucav.coating import check_case
+    from gpucav.coating.options import check_case
 
     assert any(m.startswith("coating.load.source:") for m in check_case(bad_case))  # needs a fluid section
     # with C = 1.61 the bracket 1 + C ln(r) is negative below r = exp(-1/C) ~ 0.537
@@ -88,8 +88,8 @@ def test_adapter_restart_reproduces(cpu_device):
 def test_wall_load_matches_synthetic_and_returns_velocity(cpu_device):
     """A uniform WallLoad of 1 MPa (coords on a stretched grid) must act exactly like the
     synthetic uniform load of the same size; surface_velocity comes back on the coords."""
-    from gpucav.coating import make_module
-    from gpucav.simulation import WallLoad
+    from gpucav.coating.adapter import make_module
+    from gpucav.contracts import WallLoad
 
     def cfg(source, coupling=Coupling.ONE_WAY):
         return _small(material=MaterialConfig(model=MaterialModel.ELASTIC, preset=Preset.POLYUREA),
@@ -112,7 +112,7 @@ def test_wall_load_matches_synthetic_and_returns_velocity(cpu_device):
 
 
 def test_failure_removes_material(cpu_device):
-    from gpucav.coating import make_module
+    from gpucav.coating.adapter import make_module
 
     cfg = _small(material=MaterialConfig(model=MaterialModel.JOHNSON_COOK, preset=Preset.POLYUREA,
                                          failure_plastic_strain=0.3))
@@ -137,7 +137,7 @@ def test_failure_removes_material(cpu_device):
 
 
 def test_outputs_vtk_and_plots(cpu_device, tmp_path):
-    from gpucav.coating import make_module
+    from gpucav.coating.adapter import make_module
 
     mod = make_module(_case(_small()), cpu_device)
     mod.step(0.0, 1e-7)
@@ -169,8 +169,8 @@ def test_case_smoke(name, cpu_device, tmp_path):
 
 def test_planar_wall_load_spanning_both_sides_is_symmetrised(cpu_device):
     """A planar fluid wall from -x to +x: the half-model layer gets (p(x) + p(-x)) / 2."""
-    from gpucav.coating import make_module
-    from gpucav.simulation import WallLoad
+    from gpucav.coating.adapter import make_module
+    from gpucav.contracts import WallLoad
 
     cfg = _small(geometry=Geometry.PLANAR, load=LoadConfig(source=LoadSource.FLUID))
     mod = make_module(_case(cfg), cpu_device)

@@ -14,17 +14,17 @@ from __future__ import annotations
 import math
 import time
 
+import numpy as np
+
+from .options import (Bottom, CoatingConfig, Geometry, LoadConfig, MaterialConfig, MaterialModel, Preset, Side,
+                      Spatial, Temporal)
+from .solver import CoatingMPM
+from .solver3d import CoatingMPM3D
+
 
 def run_bench(device, *, particles: int = 1_000_000, steps: int = 200, precision: str = "float32",
               cells_across: int = 16, min_yield: float = 0.1, max_warmup: int = 4000, geometry: str = "3d",
               **_ignored) -> dict:
-    import numpy as np
-
-    from .options import (Bottom, CoatingConfig, Geometry, LoadConfig, MaterialConfig, MaterialModel, Preset,
-                          Side, Spatial, Temporal)
-    from .solver import CoatingMPM
-    from .solver3d import CoatingMPM3D
-
     particles, steps, cells_across = int(particles), int(steps), int(cells_across)
     geo = Geometry(geometry)
     thickness = 100e-6

@@ -3,17 +3,8 @@ from __future__ import annotations
 
 import numpy as np
 
-
-def _fig(*args, **kw):
-    from ..io.plots import figure
-
-    return figure(*args, **kw)
-
-
-def _save(fig, path):
-    from ..io.plots import save_figure
-
-    return save_figure(fig, path)
+from ..io.plots import figure as _fig
+from ..io.plots import save_figure as _save
 
 
 def plot_pit_history(path, series: dict[str, np.ndarray], title: str = ""):

@@ -4,7 +4,7 @@ The layer occupies 0 <= x <= width, 0 <= z <= thickness (x is r in the
 axisymmetric model).  Particles start on a regular lattice, ``ppc`` per cell and
 direction.  Quantities stored per particle are per radian (axisymmetric) or per
 metre of depth (planar): mass m = rho V0 with V0 = r0 hp^2 or hp^2.  Report
-totals multiply by 2 pi in r-z.  Kernels: gpucav/coating/kernels.py.
+totals multiply by 2 pi in r-z.  Kernels: kernels/coating/mpm2d.py (gpucav.kernels.coating.mpm2d).
 """
 from __future__ import annotations
 
@@ -12,10 +12,15 @@ import logging
 import math
 
 import numpy as np
+import taichi as ti  # importing Taichi (and the kernels) does not init it: init_taichi below does
 
-from . import kernels as K
+import gpucav.kernels.coating.mpm2d as K
+
+from ..contracts import BlowUp
+from ..device import init_taichi
 from .materials import Constants, resolve
 from .options import Bottom, CoatingConfig, Geometry, LoadSource, MaterialModel, Side, Spatial, Temporal
+from .table_load import PressureTable
 
 log = logging.getLogger(__name__)
 
@@ -57,10 +62,6 @@ class CoatingMPM:
     table = None  # PressureTable when load.source = table (set in __init__; the 3D subclass has none)
 
     def __init__(self, cfg: CoatingConfig, device, *, precision: str = "float64"):
-        import taichi as ti
-
-        from ..device import init_taichi
-
         init_taichi(device, default_fp=precision)
         self.ti = ti
         self.cfg = cfg
@@ -128,8 +129,6 @@ class CoatingMPM:
         self.set_synthetic_table()
         self.table = None  # PressureTable when load.source = table: p(r, t) re-read every sub-step
         if cfg.load.source == LoadSource.TABLE:
-            from .table_load import PressureTable
-
             self.table = PressureTable.from_config(cfg.load)
 
     # ------------------------------------------------------------ setup
@@ -234,16 +233,14 @@ class CoatingMPM:
         self._vmax_host = float(self.vmax.to_numpy()[0])
         self.vmax.from_numpy(np.zeros(1, self.np_fp))
         if not math.isfinite(self._vmax_host):
-            from ..simulation import BlowUp
-
             raise BlowUp("coating", self.substeps, t, "-", "non-finite particle velocity")
         n = max(1, int(math.ceil(dt / self.stable_dt() * (1.0 - 1e-12))))
         h = dt / n
         for i in range(n):
-            ti = t + i * h
+            t_i = t + i * h
             if self.table is not None:
-                self.set_pressure_profile(self.table.r, self.table.profile(ti))
-            self.substep(h, self.pscale if self.fluid_load else self.synthetic_scale(ti))
+                self.set_pressure_profile(self.table.r, self.table.profile(t_i))
+            self.substep(h, self.pscale if self.fluid_load else self.synthetic_scale(t_i))
         return n
 
     # ------------------------------------------------------------ queries

@@ -11,24 +11,24 @@ from __future__ import annotations
 import math
 
 import numpy as np
+import taichi as ti  # importing Taichi (and the kernels) does not init it: init_taichi below does
+from scipy.interpolate import RegularGridInterpolator
 
-from . import kernels as K
-from . import kernels3d as K3
+import gpucav.kernels.coating.mpm2d as K
+import gpucav.kernels.coating.mpm3d as K3
+
+from ..device import init_taichi
 from .materials import resolve
 from .options import Bottom, CoatingConfig, Side
 from .solver import GHOST, CoatingMPM
 
 
 class CoatingMPM3D(CoatingMPM):
-    """3D MPM layer on a Taichi arch (kernels in kernels3d.py)."""
+    """3D MPM layer on a Taichi arch (kernels in gpucav.kernels.coating.mpm3d)."""
 
     STATE_KEYS = CoatingMPM.STATE_KEYS
 
     def __init__(self, cfg: CoatingConfig, device, *, precision: str = "float64"):  # noqa: D107
-        import taichi as ti
-
-        from ..device import init_taichi
-
         init_taichi(device, default_fp=precision)
         self.ti, self.cfg = ti, cfg
         self._unroll = bool(device.is_cuda)  # unrolled stencils: fast on GPUs, slow to compile on CPUs
@@ -145,8 +145,6 @@ class CoatingMPM3D(CoatingMPM):
         several quadrants their values are averaged (the layer is mirror-symmetric).
         Outside the map the nearest edge value is used.
         """
-        from scipy.interpolate import RegularGridInterpolator
-
         x, y, p = np.asarray(x, float), np.asarray(y, float), np.asarray(p, float)
         f = RegularGridInterpolator((x, y), p, bounds_error=False, fill_value=None)
         g = np.arange(self.nmap) * self.tab_dr
@@ -165,8 +163,6 @@ class CoatingMPM3D(CoatingMPM):
 
     def surface_velocity_map(self, x: np.ndarray, y: np.ndarray) -> np.ndarray:
         """Top normal velocity v_z [m/s] on the (x, y) grid, from the top particles' lattice."""
-        from scipy.interpolate import RegularGridInterpolator
-
         vz = self.top_surface()[:, 3]
         ux, uy = np.unique(self.top_xy0[:, 0]), np.unique(self.top_xy0[:, 1])
         grid = np.zeros((len(ux), len(uy)))

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import h5py
 import numpy as np
 
 
@@ -36,8 +37,6 @@ class PressureTable:
 
     @classmethod
     def from_file(cls, path, *, time_offset: float = 0.0, reference: float = 0.0) -> "PressureTable":
-        import h5py
-
         with h5py.File(Path(path), "r") as h:
             return cls(h["t"][:], h["r"][:], h["p"][:], time_offset=time_offset, reference=reference)
 

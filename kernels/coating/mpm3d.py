@@ -1,4 +1,4 @@
-"""Taichi kernels of the 3D explicit MPM coating (same scheme as kernels.py).
+"""Taichi kernels of the 3D explicit MPM coating (same scheme as mpm2d.py).
 
 The domain is a quarter of the layer: symmetry planes x = 0 and y = 0 (the load
 is centred on the z axis), outer sides x = W and y = W, substrate at z = 0.
@@ -6,14 +6,14 @@ APIC + MLS forces with quadratic B-splines, F-bar through the grid, Hencky
 elasticity with Johnson-Cook J2 return or a Maxwell branch, principal frames
 from ``ti.svd`` of b_e.  Ghost nodes across every symmetry plane (and a rigid
 substrate) are folded onto their mirrors as in 2D.  Parameter slots, flags and
-the flow-stress functions are shared with kernels.py.
+the flow-stress functions are shared with mpm2d.py.
 """
 import taichi as ti
 
-from .kernels import (B_ABSORBING, B_BONDED, B_SLIP, BETA, BOTTOMF, BULK, DX, FAILED, FAIL_EP, FAIL_STRAIN,
-                      FBAR, G0, GOFF, HP, IMP_P, IMP_S, INV_DX, JC, MODEL, NTAB, NX, NY, RHO, S_ABSORBING,
-                      S_SLIP, SHEAR, SIDE, SIDE_NODE, SIDEF, SPEC_HEAT, TAB_DR, TAU, TOP, VISCO, BOTTOM,
-                      _flow_stress, _return_map)
+from .mpm2d import (B_ABSORBING, B_BONDED, B_SLIP, BETA, BOTTOMF, BULK, DX, FAILED, FAIL_EP, FAIL_STRAIN,
+                    FBAR, G0, GOFF, HP, IMP_P, IMP_S, INV_DX, JC, MODEL, NTAB, NX, NY, RHO, S_ABSORBING,
+                    S_SLIP, SHEAR, SIDE, SIDE_NODE, SIDEF, SPEC_HEAT, TAB_DR, TAU, TOP, VISCO, BOTTOM,
+                    _flow_stress, _return_map)
 
 SIDEY = 16  # particle on the outer side y = W
 NZ_SLOT = 10  # ipm slot holding the node count along z (3D only)
