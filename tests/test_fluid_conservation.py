@@ -141,7 +141,7 @@ def test_float32_matches_float64():
 
 def test_blow_up_is_located():
     """An over-large step makes the state non-physical; find_bad_cell names a cell, and the
-    adapter turns that into gpucav.simulation.BlowUp (checked in test_fluid_module)."""
+    adapter turns that into gpucav.contracts.BlowUp (checked in test_fluid_module)."""
     cfg = FluidConfig(axes=(AxisConfig(0, 1e-3, 40),), materials=(WATER_TILLOTSON, AIR),
                       initial=InitialConfig(background=RegionState(0, 1e5),
                                             layers=(Layer(0, 0.5e-3, 1.0, RegionState(1, 1e9, 500.0)),)))

@@ -5,8 +5,9 @@ import numpy as np
 import pytest
 
 from gpucav import cases
+from gpucav.contracts import BlowUp, WallLoad
 from gpucav.device import select
-from gpucav.simulation import BlowUp, WallLoad, build_simulation
+from gpucav.simulation import build_simulation
 
 AXES_2D = '[{"lo":0,"hi":%g,"cells":%d,"stretch":%g},{"lo":0,"hi":%g,"cells":%d,"stretch":%g}]'
 

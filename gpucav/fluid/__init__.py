@@ -1,18 +1,16 @@
-"""Compressible multi-material finite-volume solver (Warp): see solver.py, options.py, adapter.py."""
+"""Compressible multi-material finite-volume solver (Warp).
+
+options.py: the ``Case.fluid`` section and ``check_case``; solver.py: FluidSolver (arrays and
+options, no Case); adapter.py: the loop's Module (``make_module(case, device)``); device kernels:
+``gpucav.kernels.fluid``.  This file imports options.py only (``gpucav.config`` runs it).
+"""
 from __future__ import annotations
 
-
-def make_module(case, device):
-    """The fluid adapter for gpucav.simulation (imports Warp lazily)."""
-    from .adapter import make_module as _make
-
-    return _make(case, device)
+from .options import (AxisConfig, Boundary, BoundaryConfig, Ellipsoid, FluidConfig, Geometry, InitialConfig, Layer,
+                      Limiter, MaterialConfig, ProbeConfig, Profile, RegionState, Report, Riemann, TimeScheme,
+                      WallPressure, check_case, wall_side)
 
 
-def check_case(case) -> list[str]:
-    """Cross-section checks: the fluid needs a wall side when a coating reads wall pressures."""
-    if case.fluid is None or getattr(case, "coating", None) is None:
-        return []
-    from .probes import wall_side
-
-    return [] if wall_side(case.fluid) else ["fluid.boundaries: the coating needs a 'wall' side for the wall-pressure map"]
+__all__ = ["AxisConfig", "Boundary", "BoundaryConfig", "Ellipsoid", "FluidConfig", "Geometry", "InitialConfig",
+           "Layer", "Limiter", "MaterialConfig", "ProbeConfig", "Profile", "RegionState", "Report", "Riemann",
+           "TimeScheme", "WallPressure", "check_case", "wall_side"]

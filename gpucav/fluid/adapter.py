@@ -6,9 +6,13 @@ import math
 
 import numpy as np
 
-from ..simulation import BlowUp, WallLoad
+from ..contracts import BlowUp, WallLoad
+from ..io.plots import figure, save_figure
 from .boundaries import p_inf
-from .probes import WallMaps, probe_cells, wall_side
+from .handoff import HandoffReport, first_impact_peak, gas_reference_density, handoff_conserved, material_roles
+from .options import SIDES, Boundary, wall_side
+from .probes import WallMaps, probe_cells
+from .reports import bubble_comparison, riemann_1d
 from .solver import FluidSolver
 
 log = logging.getLogger(__name__)
@@ -37,8 +41,6 @@ class FluidModule:
         self.handoff_report = None  # gpucav.fluid.handoff.HandoffReport once started from a BEM state
         self.wall_axis_history: list[tuple[float, float]] = []  # (t [s], p_wall(r=0) [Pa]) every step after it
         # symmetry planes halve the simulated body: volumes are reported for the whole body
-        from .options import SIDES, Boundary
-
         self.mirror_factor = 2.0 ** sum(1 for s in SIDES[: 2 * self.cfg.dim]
                                         if self.cfg.boundaries.kind(s) == Boundary.SYMMETRY)
         if self.wall is not None:
@@ -52,11 +54,9 @@ class FluidModule:
         the first other material with the BEM field velocity and unsteady-Bernoulli pressure.  The
         wall maps restart at t (peak and impulse cover the compressible phase only).
         """
-        from .handoff import gas_reference_density, handoff_conserved, material_roles
-
         gas, liquid = material_roles(self.cfg)
-        rho_g0, V0, rho_v = gas_reference_density(self.case)
-        V = 4.0 / 3.0 * math.pi * float(state["R_eq"]) ** 3
+        rho_g0, V0, rho_v = gas_reference_density(state)
+        V = 4.0 / 3.0 * math.pi * float(state.R_eq) ** 3
         q, rep = handoff_conserved(self.solver, state, gas=gas, liquid=liquid, rho_gas=rho_g0 * V0 / V + rho_v, t=t)
         self.solver.boundaries.reset_memory()  # the far-field radiation memory restarts with this state
         self.state = self.solver.state_from_interior(q.astype(self.solver.np_real), t)
@@ -68,8 +68,6 @@ class FluidModule:
                  "%d field points exact, %d interpolated, %.1f s", t, rep.gas_volume, rep.bem_volume,
                  100 * rep.volume_error, rep.exact_points, rep.interpolated_points, rep.seconds)
         if self.wall is not None:
-            from .probes import WallMaps
-
             self.wall = WallMaps(self.solver, self.wall.side, self.wall.p_ref, self.wall.mode)
             self.wall.accumulate(0.0)
             self.wall_axis_history = [(t, float(self.wall.p.numpy().reshape(-1)[0]))]
@@ -174,8 +172,6 @@ class FluidModule:
             out["t_min_volume"] = (float(series["t"][k]), "s")
             out["R_eq_min"] = (float(series["fluid_R_eq"][k]), "m")
         if self.gas and self.cfg.dim > 1 and "R" in series and "fluid_R_eq" in series and self.case.bubble is not None:
-            from .reports import bubble_comparison
-
             out.update(bubble_comparison(series, self.case.bubble.R0))
         out["fluid_p_inf_end"] = (p_inf(self.case.driving, self.state.t), "Pa")
         if self.handoff_report is not None:
@@ -189,14 +185,10 @@ class FluidModule:
                 out["peak_wall_axis_pressure"] = (float(ph[k]), "Pa")  # every fluid step, first cell off the axis
                 out["t_peak_wall_axis"] = (float(th[k]), "s")
                 out["t_peak_after_handoff"] = (float(th[k] - rep.t), "s")
-                from .handoff import first_impact_peak
-
                 p_imp, t_imp = first_impact_peak(th, ph)
                 out["impact_peak_wall_axis_pressure"] = (p_imp, "Pa")  # first local max >= half the peak
                 out["t_impact_peak_after_handoff"] = (t_imp - rep.t, "s")
         if self.cfg.report.value == "riemann_1d":
-            from .reports import riemann_1d
-
             out.update(riemann_1d(self))
         return out
 
@@ -227,8 +219,6 @@ class FluidModule:
         self.solver.update_primitives(self.state.q, self.state.t)
         self._prim = None
         if "handoff" in d:
-            from .handoff import HandoffReport
-
             h = np.asarray(d["handoff"], dtype=float)
             self.handoff_report = HandoffReport(*h[:6], int(h[6]), int(h[7]), float(h[8]))
             self.wall_axis_history = [tuple(x) for x in np.asarray(d["wall_axis_history"]).tolist()]
@@ -236,8 +226,6 @@ class FluidModule:
     def plots(self, out_dir, series: dict[str, np.ndarray]) -> list:
         """Equivalent radius (with the spherical-bubble R if present), probe and wall-axis pressures vs time,
         and the final wall peak-pressure / impulse maps."""
-        from ..io.plots import figure, save_figure
-
         out = []
         t = series.get("t")
         if t is None or len(t) < 2:
@@ -279,7 +267,7 @@ class FluidModule:
         return out
 
     def vtk_datasets(self, t: float) -> dict:
-        import pyvista as pv
+        import pyvista as pv  # optional heavy dependency: only for VTK output
 
         g = self.solver.grid
         f = [g.faces[a] if a < g.dim else np.array([0.0, 0.0 + g.min_spacing()]) for a in range(3)]

@@ -22,10 +22,10 @@ import time
 import numpy as np
 import warp as wp
 
+from ..materials import Eos, density_from_pressure
 from .options import (AxisConfig, Boundary, BoundaryConfig, FluidConfig, Geometry, Limiter, MaterialConfig, Riemann,
                       TimeScheme)
 from .solver import FluidSolver
-from ..materials import Eos
 
 GB80 = 80e9
 
@@ -41,8 +41,6 @@ def _cloud_config(n: int) -> FluidConfig:
 
 def _cloud_interior(sv: FluidSolver, spacing: int = 16, radius: float = 4.0, width: float = 0.75) -> np.ndarray:
     """Gas spheres (10 kPa) on a lattice in water at 1 MPa, tanh interfaces: conserved q, slab by slab."""
-    from ..materials import density_from_pressure
-
     g, mats = sv.grid, sv.mats
     nx = g.cells[0]
     eps = sv.cfg.alpha_min

@@ -5,7 +5,9 @@ import math
 
 import numpy as np
 import warp as wp
+from scipy.interpolate import RegularGridInterpolator
 
+from ..driving import driving_pressure
 from .options import SIDES, Boundary, Profile
 
 KIND_CODES = {Boundary.EXTRAPOLATION: 0, Boundary.WALL: 1, Boundary.SYMMETRY: 1, Boundary.AXIS: 1,
@@ -15,11 +17,9 @@ PROFILE_CODES = {Profile.UNIFORM: 0, Profile.PARABOLIC: 1, Profile.TOP_HAT: 2}
 
 
 def p_inf(driving, t: float) -> float:
-    """Far-field pressure [Pa] at time t [s] from gpucav.config.DrivingPressure (None: 1 atm)."""
+    """Far-field pressure [Pa] at time t [s] from gpucav.driving.DrivingPressure (None: 1 atm)."""
     if driving is None:
         return 101325.0
-    from ..bubble import driving_pressure
-
     return float(driving_pressure(driving, t))
 
 
@@ -173,8 +173,6 @@ def _interpolate_to(centres: list[np.ndarray], coords: list[np.ndarray], vals: n
     if len(centres) == 1:
         order = np.argsort(coords[0])
         return np.interp(centres[0], coords[0][order], vals.reshape(-1)[order])
-    from scipy.interpolate import RegularGridInterpolator
-
     f = RegularGridInterpolator(tuple(coords), vals.reshape(len(coords[0]), len(coords[1])),
                                 bounds_error=False, fill_value=None)
     a, b = np.meshgrid(np.clip(centres[0], coords[0][0], coords[0][-1]),

@@ -4,8 +4,8 @@ from __future__ import annotations
 import numpy as np
 import warp as wp
 
-from ..simulation import WallLoad
-from .options import SIDES, Boundary, WallPressure
+from ..contracts import WallLoad
+from .options import SIDES, WallPressure, wall_side  # noqa: F401  (wall_side: moved to options.py, kept importable)
 
 
 class WallMaps:
@@ -48,25 +48,20 @@ class WallMaps:
         return a.reshape(-1)[:1] if n == 0 else (a[0] if n == 1 else a)
 
     def load(self, t: float, geometry: str) -> WallLoad:
+        """The current map as a gpucav.contracts.WallLoad.
+
+        ``pressure``: host float64, one axis per entry of ``coords`` in order.  ``device_pressure``: the
+        map's own Warp array ``self.p`` (no copy; overwritten by the next step), in the solver's float type
+        and storage layout (n_t1, n_t0): 1D/2D (1, n), 3D (ny, nx) = ``pressure`` transposed."""
         geo = {"2d_axisymmetric": "axisymmetric", "2d_planar": "planar", "3d": "3d"}.get(geometry, "planar")
         p = self._squeeze(self.p.numpy()).astype(np.float64)
         if p.ndim == 2:  # device maps are (n_t1, n_t0); WallLoad wants one axis per entry of coords, in order
             p = np.ascontiguousarray(p.T)
-        return WallLoad(coords=self.coords, pressure=p, geometry=geo, t=t)
+        return WallLoad(coords=self.coords, pressure=p, geometry=geo, t=t, device_pressure=self.p)
 
     def maps(self) -> dict[str, np.ndarray]:
         return {"p_wall": self._squeeze(self.p.numpy()), "peak": self._squeeze(self.peak.numpy()),
                 "impulse": self._squeeze(self.impulse.numpy())}
-
-
-def wall_side(cfg) -> str | None:
-    """The configured wall side, else the first side whose kind is wall."""
-    if cfg.probes.wall_side is not None:
-        return cfg.probes.wall_side
-    for side in SIDES[: 2 * cfg.dim]:
-        if cfg.boundaries.kind(side) in (Boundary.WALL, Boundary.NO_SLIP_WALL):
-            return side
-    return None
 
 
 def probe_cells(grid, points) -> list[tuple[int, int, int]]:

@@ -1,14 +1,18 @@
 """Case-specific summary items (FluidConfig.report), computed from the final state."""
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 
 from ..materials import Eos
+from ..verification import eos_numpy as ref
+from ..verification.riemann import State, solve_general, solve_stiffened
+from .initial import region_density
+from .solver import FluidSolver, advance
 
 
 def _reference_eos(mc):
-    from ..verification import eos_numpy as ref
-
     if mc.eos == Eos.TILLOTSON:
         return ref.Tillotson(mc.omega, mc.A, mc.B, mc.C, mc.e0, mc.p0, mc.rho0)
     return ref.StiffenedGas(mc.gamma, mc.p_inf if mc.eos == Eos.STIFFENED_GAS else 0.0)
@@ -18,9 +22,6 @@ def riemann_1d(module) -> dict[str, tuple[float, str]]:
     """p_star and u_star averaged over the cells where the exact solution is on the star plateau,
     and the L1 density error relative to the mean exact density, against the exact solution
     of the tube (background state | first layer) from gpucav.verification.riemann."""
-    from ..verification.riemann import State, solve_general, solve_stiffened
-    from .initial import region_density
-
     cfg, sv = module.cfg, module.solver
     bg, layer = cfg.initial.background, cfg.initial.layers[0]
     mats = sv.mats
@@ -61,10 +62,6 @@ def _grid_convergence(module, sol, x0: float, l1_fine: float) -> dict[str, tuple
     order <= 1 (a shock is smeared over a fixed number of cells: order 1; a contact keeps spreading:
     order ~2/3), so ~0.7..1 is the expected value once the coarsest grid is in the asymptotic range.
     Skipped (no items) below 40 cells."""
-    from dataclasses import replace
-
-    from .solver import FluidSolver, advance
-
     cfg, sv, t = module.cfg, module.solver, module.state.t
     n = cfg.axes[0].cells
     if n < 40:

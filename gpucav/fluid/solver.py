@@ -16,6 +16,7 @@ import logging
 import numpy as np
 import warp as wp
 
+from ..contracts import SourceHook
 from ..grid import Grid
 from ..kernels.fluid import kernels_for, stage_kernels_for
 from ..materials import MieGruneisen, material_table
@@ -34,7 +35,12 @@ RK_TABLES = {TimeScheme.SSP_RK2: ((0.0, 1.0, 0.0), (0.5, 0.5, 1.0)),
 
 
 class FluidSolver:
-    """Advances FluidState objects; owns the work arrays (primitives, fluxes, RHS, stages)."""
+    """Advances FluidState objects; owns the work arrays (primitives, fluxes, RHS, stages).
+
+    Satisfies gpucav.contracts.FluidView (grid, device, real, nmat, dim, nvar, nprim, w, mat, source):
+    the read view that coupled modules (nuclei, particles) use; ``source`` is their
+    gpucav.contracts.SourceHook.
+    """
 
     def __init__(self, cfg: FluidConfig, *, grid: Grid | None = None, materials: list[MieGruneisen] | None = None,
                  precision: str = "float64", driving=None, device: str = "cpu"):
@@ -77,7 +83,9 @@ class FluidSolver:
         self.boundaries = Boundaries(self, cfg.boundaries, driving, inflow_primitives(cfg, self.mats))
         self.viscous = bool(cfg.viscous)
         self.visc = wp.array(np.array([m.viscosity for m in cfg.materials], dtype=self.np_real), dtype=real, device=dev)
-        self.source = None  # optional callable(solver, q, w, t, rhs) adding external sources (nuclei hook)
+        # optional external sources (nuclei hook), a gpucav.contracts.SourceHook: source(solver, q, w, t, rhs)
+        # adds into rhs once per RK stage (split path; setting it turns the fused path off)
+        self.source: SourceHook | None = None
         # one fused launch per stage (fluxes + combination + relaxation) unless viscosity or a source needs
         # the extra RHS (same result to round-off).  Default: fused on the CPU (less memory traffic),
         # split on CUDA, where the fused kernel's per-cell recomputation of the face fluxes made a

@@ -16,7 +16,9 @@ one Warp module:
   every loop over materials and components unrolls and the per-thread vectors
   stay in registers.
 
-There is no other Python state here.
+There is no other Python state here.  Importing the submodules only defines their
+``build`` functions; nothing is compiled until a family is first asked for (and then
+once per float type, or per (float type, material count, dimension)).
 
 Storage layout shared by all kernels (N materials, D dimensions):
 
@@ -31,12 +33,12 @@ from __future__ import annotations
 import functools
 from types import SimpleNamespace
 
+from . import boundary, diagnostics, eos, fused, reference, relax, riemann, update, viscous
+
 
 @functools.lru_cache(maxsize=None)
 def kernels_for(real) -> SimpleNamespace:
     """The material-count-independent fluid kernels for one float type (wp.float32 or wp.float64)."""
-    from . import boundary, diagnostics, eos, reference, relax, update, viscous
-
     ns = SimpleNamespace(real=real, module=f"gpucav_fluid_{real.__name__}", MAX_MATERIALS=relax.MAX_MATERIALS,
                          COUNTERS=relax.COUNTERS)
     for part in (eos, boundary, diagnostics, reference, viscous):
@@ -48,8 +50,6 @@ def kernels_for(real) -> SimpleNamespace:
 @functools.lru_cache(maxsize=None)
 def stage_kernels_for(real, nmat: int, dim: int) -> SimpleNamespace:
     """The time-step kernels for ``nmat`` materials in ``dim`` dimensions (compile-time constants)."""
-    from . import eos, fused, relax, riemann, update
-
     if not (1 <= nmat <= relax.MAX_MATERIALS and 1 <= dim <= 3):
         raise ValueError(f"stage kernels need 1..{relax.MAX_MATERIALS} materials and 1..3 dimensions, "
                          f"got {nmat} and {dim}")
