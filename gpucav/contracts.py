@@ -67,9 +67,11 @@ class WallLoad:
     axisymmetric/planar 2D: r or x; two arrays in 3D: x, y); ``pressure`` has
     shape ``tuple(len(c) for c in coords)`` [Pa]; ``geometry`` is
     'axisymmetric', 'planar' or '3d'; ``t`` [s] the time it belongs to.
-    ``pressure`` is host numpy; ``device_pressure`` is the same map as the
-    fluid's device array (a Warp array, or None) for a consumer on the same
-    device that can take it without a host copy.
+    ``pressure`` is host numpy; ``device_pressure`` (or None) is the fluid's own
+    wall-map Warp array, for a consumer on the same device that can take it
+    without a host copy: in the solver's float type and storage layout (the
+    transverse axes in reverse order: shape (1, n) in 2D, (ny, nx) in 3D, the
+    transpose of ``pressure`` there), and overwritten by the next fluid step.
     """
 
     coords: tuple[np.ndarray, ...]
