@@ -15,14 +15,5 @@ from __future__ import annotations
 from .options import (Bottom, CoatingConfig, Coupling, Geometry, LoadConfig, LoadSource, MaterialConfig,
                       MaterialModel, Preset, Side, Spatial, Temporal, check_case)
 
-
-def __getattr__(name):  # TEMPORARY: `from gpucav.coating import make_module` until simulation.py imports .adapter
-    if name == "make_module":
-        from .adapter import make_module
-
-        return make_module
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-
-
 __all__ = ["check_case", "CoatingConfig", "MaterialConfig", "LoadConfig", "Geometry", "MaterialModel", "Preset",
            "Bottom", "Side", "LoadSource", "Spatial", "Temporal", "Coupling"]
