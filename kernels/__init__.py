@@ -1,1 +1,2 @@
-"""Warp kernels (installed as gpucav.kernels): @wp.func / @wp.kernel only."""
+"""Device kernels only, no Python state (installed as gpucav.kernels): fluid/ and bem/ in Warp
+(@wp.func / @wp.kernel), coating/ in Taichi (@ti.func / @ti.kernel)."""
