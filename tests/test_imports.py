@@ -11,6 +11,8 @@ from __future__ import annotations
 import ast
 from pathlib import Path
 
+import pytest
+
 ROOT = Path(__file__).resolve().parents[1]
 #: files that may import the loop (gpucav.simulation): the runner and the CLI
 LOOP_USERS = {"gpucav.runner", "gpucav.cli", "gpucav.simulation"}
@@ -169,3 +171,11 @@ def test_gpucav_imports_sit_at_the_top():
     heavy third-party packages (pyvista, a GPU-only path) may be imported inside a function."""
     late = function_level_gpucav_imports()
     assert not late, "gpucav imports inside functions:\n" + "\n".join(late)
+
+
+def test_every_package_is_listed_in_pyproject():
+    """A package missing from pyproject's explicit list works editable but is absent from a wheel."""
+    tomllib = pytest.importorskip("tomllib")  # Python >= 3.11
+    listed = set(tomllib.loads((ROOT / "pyproject.toml").read_text())["tool"]["setuptools"]["packages"])
+    found = {m for m, p in module_files().items() if p.name == "__init__.py"}
+    assert found <= listed, f"packages not in pyproject.toml: {sorted(found - listed)}"
