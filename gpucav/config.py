@@ -79,13 +79,17 @@ class LiquidConfig:
     vapor_pressure: float = 2340.0  # p_v [Pa] (water at 20 C)
     tait_b: float = 3.046e8  # Tait B for Gilmore's liquid [Pa]
     tait_n: float = 7.15  # Tait exponent for Gilmore's liquid [-]
+    tait_reference_pressure: float = 101325.0  # p_ref of Gilmore's Tait liquid, where rho = density [Pa]
 
     def problems(self) -> list[str]:
         p = positive(self.density, "density", "kg/m^3") + positive(self.sound_speed, "sound_speed", "m/s")
         for name in ("viscosity", "surface_tension", "vapor_pressure"):
             if getattr(self, name) < 0:
                 p.append(f"{name}: must be >= 0, got {getattr(self, name)!r}")
-        return p + positive(self.tait_b, "tait_b", "Pa") + positive(self.tait_n, "tait_n")
+        p += positive(self.tait_b, "tait_b", "Pa") + positive(self.tait_n, "tait_n")
+        if not self.tait_reference_pressure + self.tait_b > 0:
+            p.append(f"tait_reference_pressure: must be > -tait_b, got {self.tait_reference_pressure!r}")
+        return p
 
 
 @dataclass(frozen=True)

@@ -2,7 +2,8 @@
 
 Used by the spherical bubble, the BEM bubble, the fluid's far-field boundary
 and the nuclei.  ``driving_pressure(drv, t)`` gives p_inf [Pa] at scalar or
-array t [s]; ``driving_breakpoints(drv)`` the times where p_inf or its slope
+array t [s], ``driving_pressure_rate(drv, t)`` its time derivative [Pa/s]
+(the Keller-Miksis term); ``driving_breakpoints(drv)`` the times where p_inf or its slope
 jumps, where ODE integrators restart.
 """
 from __future__ import annotations
@@ -22,6 +23,7 @@ class DriveKind(str, enum.Enum):
     SINE = "sine"  # p0 + amplitude * sin(2 pi f (t - t0)) for t >= t0
     PULSE = "pulse"  # p0, then p1 on [t0, t1), then p0 again (e.g. fig. 31)
     TABLE = "table"  # linear interpolation in (table_t, table_p), constant outside
+    SINE_SQUARED = "sine_squared"  # p0 + amplitude * sin^2(pi (t - t0) / (t1 - t0)) on [t0, t1], p0 outside
 
 
 @dataclass(frozen=True)
@@ -40,7 +42,7 @@ class DrivingPressure:
 
     def problems(self) -> list[str]:
         p: list[str] = []
-        if self.kind in (DriveKind.RAMP, DriveKind.PULSE) and not self.t1 > self.t0:
+        if self.kind in (DriveKind.RAMP, DriveKind.PULSE, DriveKind.SINE_SQUARED) and not self.t1 > self.t0:
             p.append(f"t1: must be > t0 for kind '{self.kind.value}', got t0={self.t0}, t1={self.t1}")
         if self.kind == DriveKind.SINE and self.frequency <= 0:
             p.append(f"frequency: must be > 0 Hz for kind 'sine', got {self.frequency}")
@@ -69,20 +71,53 @@ def driving_pressure(drv: DrivingPressure, t):
         p = np.where(t < drv.t0, drv.p0, drv.p0 + drv.amplitude * np.sin(2 * np.pi * drv.frequency * (t - drv.t0)))
     elif k == DriveKind.TABLE:
         p = np.interp(t, drv.table_t, drv.table_p)
+    elif k == DriveKind.SINE_SQUARED:
+        inside = (t >= drv.t0) & (t <= drv.t1)
+        p = np.where(inside, drv.p0 + drv.amplitude * np.sin(np.pi * (t - drv.t0) / (drv.t1 - drv.t0)) ** 2, drv.p0)
     else:  # pragma: no cover - enum is closed
         raise ValueError(f"driving.kind: unsupported {k!r}")
     return float(p) if p.ndim == 0 else p
+
+
+def driving_pressure_rate(drv: DrivingPressure, t):
+    """dp_inf/dt [Pa/s] for scalar or array t [s], analytic per kind.
+
+    Zero for constant, step and pulse drives (their jumps are breakpoints where the
+    integrators restart, so a delta never enters); one-sided (the rate of the piece
+    starting at t) at ramp and table kinks.
+    """
+    t = np.asarray(t, dtype=float)
+    k = drv.kind
+    if k in (DriveKind.CONSTANT, DriveKind.STEP, DriveKind.PULSE):
+        r = np.zeros_like(t)
+    elif k == DriveKind.RAMP:
+        r = np.where((t >= drv.t0) & (t < drv.t1), (drv.p1 - drv.p0) / (drv.t1 - drv.t0), 0.0)
+    elif k == DriveKind.SINE:
+        w = 2 * np.pi * drv.frequency
+        r = np.where(t < drv.t0, 0.0, drv.amplitude * w * np.cos(w * (t - drv.t0)))
+    elif k == DriveKind.TABLE:
+        tt, pp = np.asarray(drv.table_t, dtype=float), np.asarray(drv.table_p, dtype=float)
+        slopes = np.diff(pp) / np.diff(tt)
+        idx = np.searchsorted(tt, t, side="right") - 1
+        r = np.where((idx >= 0) & (idx < len(slopes)), slopes[np.clip(idx, 0, len(slopes) - 1)], 0.0)
+    elif k == DriveKind.SINE_SQUARED:
+        tau = drv.t1 - drv.t0
+        inside = (t >= drv.t0) & (t <= drv.t1)
+        r = np.where(inside, drv.amplitude * np.pi / tau * np.sin(2 * np.pi * (t - drv.t0) / tau), 0.0)
+    else:  # pragma: no cover - enum is closed
+        raise ValueError(f"driving.kind: unsupported {k!r}")
+    return float(r) if r.ndim == 0 else r
 
 
 def driving_breakpoints(drv: DrivingPressure) -> list[float]:
     """Times where p_inf(t) or its slope jumps: the integrator restarts there."""
     if drv.kind in (DriveKind.STEP, DriveKind.SINE):
         return [drv.t0]
-    if drv.kind in (DriveKind.RAMP, DriveKind.PULSE):
+    if drv.kind in (DriveKind.RAMP, DriveKind.PULSE, DriveKind.SINE_SQUARED):
         return [drv.t0, drv.t1]
     if drv.kind == DriveKind.TABLE:
         return list(drv.table_t)
     return []
 
 
-__all__ = ["DriveKind", "DrivingPressure", "driving_pressure", "driving_breakpoints"]
+__all__ = ["DriveKind", "DrivingPressure", "driving_pressure", "driving_pressure_rate", "driving_breakpoints"]

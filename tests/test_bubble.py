@@ -125,3 +125,71 @@ def test_equilibrium_nucleus_stays_at_rest():
     assert np.max(np.abs(R - 10e-6)) < 1e-12
     prm = BubbleParams.from_case(b, LiquidConfig(), 1e6)
     assert prm.wall_pressure(10e-6, 0.0) == pytest.approx(1e6, rel=1e-12)
+
+
+def _keller_miksis_reference(R0, p_gas0, k, pv, sigma, mu, rho, c, p_of_t, dp_of_t, t_eval, with_rate=True):
+    """Textbook Keller-Miksis (Keller & Miksis 1980; Prosperetti & Lezzi 1986 form), written independently:
+
+    (1 - R'/c) R R'' + 3/2 (1 - R'/(3c)) R'^2 = (1 + R'/c)(p_B - p_inf)/rho + R/(rho c) d(p_B - p_inf)/dt,
+    p_B = p_g0 (R0/R)^(3k) + p_v - 2 sigma/R - 4 mu R'/R.  The equation is linear in R'': the residual is
+    evaluated at R'' = 0 and 1 and solved, so no hand-rearranged coefficients are shared with gpucav.
+    """
+    from scipy.integrate import solve_ivp
+
+    def residual(R, Rd, Rdd, t):
+        pg = p_gas0 * (R0 / R) ** (3 * k)
+        pB = pg + pv - 2 * sigma / R - 4 * mu * Rd / R
+        dpB = -3 * k * pg * Rd / R + 2 * sigma * Rd / R**2 - 4 * mu * (Rdd / R - Rd**2 / R**2)
+        dpi = dp_of_t(t) if with_rate else 0.0
+        lhs = (1 - Rd / c) * R * Rdd + 1.5 * (1 - Rd / (3 * c)) * Rd**2
+        return lhs - ((1 + Rd / c) * (pB - p_of_t(t)) / rho + R / (rho * c) * (dpB - dpi))
+
+    def f(t, y):
+        r0, r1 = residual(y[0], y[1], 0.0, t), residual(y[0], y[1], 1.0, t)
+        return [y[1], -r0 / (r1 - r0)]
+
+    sol = solve_ivp(f, (t_eval[0], t_eval[-1]), [R0, 0.0], method="DOP853", rtol=1e-12, atol=[1e-16, 1e-9],
+                    t_eval=t_eval)
+    return sol.y[0]
+
+
+def test_keller_miksis_smooth_drive():
+    # The cloud-collapse nucleus (R0 = 2 um in equilibrium at 1 bar) under p = p0 - 1.3 bar sin^2(pi t / 1.75 us):
+    # growth to 1.87 R0 in tension, collapse to 0.53 R0, rebound.  gpucav's Keller-Herring with the
+    # -R/(rho c) dp_inf/dt term (Radau, rtol 1e-9) against an independent DOP853 integration of textbook
+    # Keller-Miksis at rtol 1e-12: they differ only by integration error (observed 4e-8 of R_max); the
+    # tolerance 1e-6 of R_max is 25x that and 1e4x below the term's effect (1.35 % of R_max).
+    b = SphericalBubbleConfig(model=BubbleModel.KELLER_HERRING, R0=2e-6, equilibrium_pressure=1e5)
+    liquid = LiquidConfig()
+    drv = DrivingPressure(kind=DriveKind.SINE_SQUARED, p0=1e5, amplitude=-1.3e5, t0=0.0, t1=1.75e-6)
+    s, ts, R, _ = _run(b, liquid, drv, 3.5e-6, n=200)
+    prm = s.prm
+    from gpucav.driving import driving_pressure_rate
+    args = (prm.R0, prm.p_gas0, prm.k, prm.p_vapor, prm.sigma, prm.mu, prm.rho, prm.c,
+            lambda t: driving_pressure(drv, t), lambda t: driving_pressure_rate(drv, t), ts)
+    R_km = _keller_miksis_reference(*args)
+    R_kh = _keller_miksis_reference(*args, with_rate=False)
+    err = np.max(np.abs(R - R_km)) / R_km.max()
+    effect = np.max(np.abs(R_kh - R_km)) / R_km.max()
+    assert R_km.max() > 1.8 * prm.R0 and R_km.min() < 0.6 * prm.R0  # growth, collapse and rebound
+    assert err < 1e-6, err
+    assert effect > 1e-2, effect  # the term moves R(t) by O(%): this test fails without it
+
+
+def test_driving_pressure_rate_matches_finite_differences():
+    # Analytic dp/dt of every smooth drive against a central difference (h = 1e-6 of the time scale:
+    # truncation ~h^2 ~ 1e-12 relative, round-off ~eps/h ~ 1e-10): within 1e-6 relative.
+    from gpucav.driving import driving_pressure_rate
+    drives = [DrivingPressure(kind=DriveKind.SINE, p0=1e5, amplitude=3e4, frequency=2e5),
+              DrivingPressure(kind=DriveKind.SINE_SQUARED, p0=1e5, amplitude=-1.3e5, t1=1.75e-6),
+              DrivingPressure(kind=DriveKind.RAMP, p0=1e5, p1=3e5, t0=1e-6, t1=2e-6),
+              DrivingPressure(kind=DriveKind.TABLE, table_t=(0.0, 1e-6, 3e-6), table_p=(1e5, 2e5, 0.5e5))]
+    for drv in drives:
+        T = 1.75e-6
+        ts = np.linspace(0.05, 0.95, 19) * T * 1.13
+        h = 1e-6 * T
+        fd = (driving_pressure(drv, ts + h) - driving_pressure(drv, ts - h)) / (2 * h)
+        an = driving_pressure_rate(drv, ts)
+        scale = np.max(np.abs(an))
+        assert np.max(np.abs(fd - an)) < 1e-6 * scale, drv.kind
+    assert driving_pressure_rate(DrivingPressure(kind=DriveKind.STEP, p0=1e6, p1=1e5), 1e-6) == 0.0

@@ -9,10 +9,13 @@ pressure.  The liquid pressure at the wall is
 * Rayleigh-Plesset:   R R'' + 3/2 R'^2 = (p_B - p_inf(t)) / rho
 * Keller-Herring (eq. 15, first order in Rdot/c):
       (1 - R'/c) R R'' + 3/2 (1 - R'/(3c)) R'^2
-          = (1 + R'/c)(p_B - p_enc)/rho + R/(rho c) dp_B/dt + |u_enc - u_b|^2 / 4
-  with p_enc = p_inf(t) for a bubble in a uniform liquid.  The viscous part of
-  dp_B/dt contains R'', so the equation is solved for R'' exactly (it is linear).
-* Gilmore (Tait liquid (p + B)/(p_ref + B) = (rho/rho_ref)^n):
+          = (1 + R'/c)(p_B - p_enc)/rho + R/(rho c) d(p_B - p_enc)/dt + |u_enc - u_b|^2 / 4
+  with p_enc = p_inf(t) for a bubble in a uniform liquid.  The -R/(rho c) dp_enc/dt
+  term is Keller-Miksis's (the paper's eq. 15 writes dp_B/dt only; it vanishes under a
+  pressure step but not under a smooth drive).  The viscous part of dp_B/dt contains
+  R'', so the equation is solved for R'' exactly (it is linear).
+* Gilmore (Tait liquid (p + B)/(p_ref + B) = (rho/rho_ref)^n, p_ref the liquid's
+  ``tait_reference_pressure``, a property of the liquid, not of the drive):
       (1 - R'/C) R R'' + 3/2 (1 - R'/(3C)) R'^2 = (1 + R'/C) H + (1 - R'/C) R/C dH/dt
   with H the liquid enthalpy difference between the wall and infinity and C the
   sound speed at the wall.
@@ -31,7 +34,7 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 from ..contracts import BlowUp
-from ..driving import DrivingPressure, driving_breakpoints, driving_pressure
+from ..driving import DrivingPressure, driving_breakpoints, driving_pressure, driving_pressure_rate
 from .options import BubbleModel, SphericalBubbleConfig
 
 RAYLEIGH_FACTOR = 0.914681  # t_c = 0.914681 R0 sqrt(rho / dp) (Rayleigh 1917)
@@ -55,7 +58,10 @@ class BubbleParams:
     p_ref: float
 
     @classmethod
-    def from_case(cls, bubble: SphericalBubbleConfig, liquid, p_ref: float) -> "BubbleParams":
+    def from_case(cls, bubble: SphericalBubbleConfig, liquid, p_ref: float | None = None) -> "BubbleParams":
+        """``p_ref``: Tait reference pressure [Pa]; None takes the liquid's ``tait_reference_pressure``."""
+        if p_ref is None:
+            p_ref = float(getattr(liquid, "tait_reference_pressure", 101325.0))
         pv = liquid.vapor_pressure if bubble.include_vapor else 0.0
         sigma = liquid.surface_tension if bubble.include_surface_tension else 0.0
         mu = liquid.viscosity if bubble.include_viscosity else 0.0
@@ -81,12 +87,13 @@ def rp_accel(R, Rdot, p_enc, prm: BubbleParams):
     return ((prm.wall_pressure(R, Rdot) - p_enc) / prm.rho - 1.5 * Rdot**2) / R
 
 
-def keller_herring_accel(R, Rdot, p_enc, prm: BubbleParams, *, c=None, rho=None, slip2=0.0):
-    """R'' of the Keller-Herring form of eq. 15 (vectorised for the nuclei module).
+def keller_herring_accel(R, Rdot, p_enc, prm: BubbleParams, *, c=None, rho=None, slip2=0.0, dp_enc_dt=0.0):
+    """R'' of the Keller-Herring/Miksis form of eq. 15 (vectorised for the nuclei module).
 
-    ``p_enc`` is the pressure encountered by the bubble [Pa], ``slip2`` the squared
-    slip speed |u_enc - u_b|^2 [m^2/s^2], ``c``/``rho`` the local mixture sound
-    speed and density (default: the liquid's).
+    ``p_enc`` is the pressure encountered by the bubble [Pa], ``dp_enc_dt`` its time
+    derivative [Pa/s] (Keller-Miksis term -R/(rho c) dp_enc/dt; 0 leaves eq. 15 as
+    printed), ``slip2`` the squared slip speed |u_enc - u_b|^2 [m^2/s^2], ``c``/``rho``
+    the local mixture sound speed and density (default: the liquid's).
     """
     c = prm.c if c is None else c
     rho = prm.rho if rho is None else rho
@@ -96,7 +103,7 @@ def keller_herring_accel(R, Rdot, p_enc, prm: BubbleParams, *, c=None, rho=None,
     dpB_known = -3.0 * prm.k * pg * Rdot / R + 2.0 * prm.sigma * Rdot / R**2 + 4.0 * prm.mu * Rdot**2 / R**2
     lhs = (1.0 - Rdot / c) * R + 4.0 * prm.mu / (rho * c)
     rhs = ((1.0 + Rdot / c) * (pB - p_enc) / rho - 1.5 * (1.0 - Rdot / (3.0 * c)) * Rdot**2
-           + R / (rho * c) * dpB_known + 0.25 * slip2)
+           + R / (rho * c) * (dpB_known - dp_enc_dt) + 0.25 * slip2)
     return rhs / lhs
 
 
@@ -150,17 +157,17 @@ class SphericalBubble:
 
     def __init__(self, bubble: SphericalBubbleConfig, liquid, driving: DrivingPressure):
         self.cfg, self.driving = bubble, driving
-        self.prm = BubbleParams.from_case(bubble, liquid, p_ref=driving_pressure(driving, 0.0))
-        accel = {
-            BubbleModel.RAYLEIGH_PLESSET: rp_accel,
-            BubbleModel.KELLER_HERRING: keller_herring_accel,
-            BubbleModel.GILMORE: gilmore_accel,
-        }[bubble.model]
+        self.prm = BubbleParams.from_case(bubble, liquid)
         prm = self.prm
+        if bubble.model == BubbleModel.KELLER_HERRING:
+            def rhs(t, y):  # Keller-Miksis: with the drive's analytic dp_inf/dt
+                return (y[1], keller_herring_accel(y[0], y[1], driving_pressure(driving, t), prm,
+                                                   dp_enc_dt=driving_pressure_rate(driving, t)))
+        else:
+            accel = {BubbleModel.RAYLEIGH_PLESSET: rp_accel, BubbleModel.GILMORE: gilmore_accel}[bubble.model]
 
-        def rhs(t, y):
-            p_inf = driving_pressure(driving, t)
-            return (y[1], accel(y[0], y[1], p_inf, prm))
+            def rhs(t, y):
+                return (y[1], accel(y[0], y[1], driving_pressure(driving, t), prm))
 
         self._rhs = rhs
         self.y = np.array([bubble.R0, bubble.Rdot0], dtype=float)
