@@ -1,4 +1,4 @@
-"""Simulation adapter of the 3D BEM (gpucav.bem.panel3d.make_module): contract smoke test."""
+"""Simulation adapter of the 3D BEM (gpucav.bem.module3d, built by gpucav.bem.adapter.make_module): contract smoke test."""
 from __future__ import annotations
 
 import dataclasses
@@ -9,7 +9,8 @@ import types
 import numpy as np
 import pytest
 
-from gpucav.bem.panel3d import STOP_CODES, make_module
+from gpucav.bem.adapter import make_module
+from gpucav.bem.module3d import STOP_CODES
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 

@@ -3,8 +3,10 @@ from __future__ import annotations
 
 import pytest
 
-from gpucav.bem import check_case
-from gpucav.bem.options import BemConfig, BemGeometry, ShearFlowConfig
+from gpucav.bem.adapter import make_module
+from gpucav.bem.module import BemModule
+from gpucav.bem.module3d import Bem3DModule
+from gpucav.bem.options import BemConfig, BemGeometry, ShearFlowConfig, check_case
 from gpucav.config import Case, ConfigError
 
 
@@ -65,11 +67,10 @@ def test_cross_checks():
     assert any(p.startswith("bem.handoff_to_fluid") for p in check_case(Case(bem=BemConfig(handoff_to_fluid=True))))
 
 
-def test_three_d_solver_is_available():
-    """gpucav/bem/panel3d.py is committed: it must import and provide the solver class, and a 3D
-    geometry then validates (no bem.geometry problem)."""
-    from gpucav.bem import panel3d
-    from gpucav.bem.options import three_d_solver
-
-    assert three_d_solver() is not None and three_d_solver().__module__ == panel3d.__name__
+def test_three_d_geometry_validates_and_builds_the_panel_module():
+    """'3d' is a valid geometry (the triangular-panel solver is part of the package): no bem.geometry
+    problem, and make_module builds the 3D adapter for it, the axisymmetric one by default."""
     assert not any(p.startswith("bem.geometry") for p in _problems(geometry=BemGeometry.THREE_D))
+    m3 = make_module(Case(bem=BemConfig(geometry=BemGeometry.THREE_D, mesh_frequency=2)).checked())
+    assert isinstance(m3, Bem3DModule) and len(m3.solver.nodes) == 10 * 2 ** 2 + 2
+    assert isinstance(make_module(Case(bem=BemConfig()).checked()), BemModule)

@@ -110,7 +110,7 @@ def _speed_at_handoff(m, u):
     ho = m.handoff_state()
     assert ho is not None and m.stop == "jet_impact"
     assert min(m.history["wall_gap"]) > 0
-    return ho["jet_tip_velocity"] / u
+    return ho.jet_tip_velocity / u
 
 
 def test_plesset_chapman_jet_speed_gamma_15(pc_gamma_15):

@@ -4,7 +4,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from gpucav.bem import make_module
+from gpucav.bem.adapter import make_module
 from gpucav.bem.options import BemConfig
 from gpucav.config import Case, DriveKind, DrivingPressure, TimeConfig
 from gpucav.schema import ConfigError
@@ -55,8 +55,8 @@ def test_outputs_vtk_plots_and_handoff(tmp_path):
     assert paths
     assert all(p.exists() and p.stat().st_size > 1000 for p in paths)
     ho = m.handoff_state(now=True)
-    assert ho["r"][0] == 0.0 and ho["r"][-1] == 0.0
-    ur, uz, p = ho["field"](np.array([[0.0, ho["z"][0] + 2e-6], [20e-6, 1e-6]]))
+    assert ho.r[0] == 0.0 and ho.r[-1] == 0.0
+    ur, uz, p = ho.field(np.array([[0.0, ho.z[0] + 2e-6], [20e-6, 1e-6]]))
     assert uz[0] > 0  # growing bubble pushes the liquid above it upward
     assert np.all(np.isfinite(p))
     summ = m.summary({})
@@ -111,6 +111,6 @@ def test_handoff_survives_a_restart():
     b.load_state_dict(a.state_dict())
     assert b.handoff_ready()
     pts = np.array([[0.0, a.solver.z[0] + 3e-6], [15e-6, 20e-6]])
-    for x, y in zip(a.handoff_state()["field"](pts), b.handoff_state()["field"](pts)):
+    for x, y in zip(a.handoff_state().field(pts), b.handoff_state().field(pts)):
         np.testing.assert_allclose(x, y, rtol=1e-10)
-    assert b.handoff_state()["t"] == a.handoff_state()["t"] == pytest.approx(t, rel=1e-12)
+    assert b.handoff_state().t == a.handoff_state().t == pytest.approx(t, rel=1e-12)

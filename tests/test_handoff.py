@@ -24,7 +24,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from gpucav.bem.handoff_fields import state_from_nodes
+from gpucav.bem.handoff_fields import bubble_polygon, state_from_nodes
 from gpucav.cases import load_module
 from gpucav.device import select
 from gpucav.fluid import handoff as H
@@ -41,14 +41,14 @@ def linked():
     from gpucav.fluid.adapter import FluidModule
 
     fluid = FluidModule(case, select("cpu"))
-    fluid.start_from_bem(state, state["t"])
+    fluid.start_from_bem(state, state.t)
     return case, state, fluid
 
 
 def test_polygon_volume_matches_bem_spline_volume():
     """The dense spline polygon encloses the BEM volume (Gauss quadrature on the spline) to 1e-4."""
     d = np.load(DATA)
-    pr, pz = H.bubble_polygon(d["r"], d["z"])
+    pr, pz = bubble_polygon(d["r"], d["z"])
     v_bem = 4.0 / 3.0 * math.pi * float(d["R_eq"]) ** 3
     assert H.polygon_volume(pr, pz) == pytest.approx(v_bem, rel=1e-4)
 
@@ -57,7 +57,7 @@ def test_gas_volume_matches_bem_volume(linked):
     """Sub-sampled volume fractions: the gas volume before and after the pressure relaxation is the BEM
     volume to 1% (issue 5); measured +0.04% on this grid."""
     case, state, fluid = linked
-    v_bem = 4.0 / 3.0 * math.pi * state["R_eq"] ** 3
+    v_bem = 4.0 / 3.0 * math.pi * state.R_eq ** 3
     assert abs(fluid.handoff_report.volume_error) < 0.01
     assert fluid.gas_volume() == pytest.approx(v_bem, rel=0.01)
 
@@ -75,7 +75,7 @@ def test_initial_pressure_and_velocity_follow_the_bem_field(linked):
     rng = np.random.default_rng(5)
     R, Z = np.meshgrid(rc, zc)
     liquid = pr["alpha"][gas][0] < 1e-6
-    sp, _, seg = H._surface_samples(state)
+    sp, seg = state.surface_points, state.surface_element_length
     from scipy.spatial import cKDTree
 
     dist = cKDTree(sp).query(np.c_[R.ravel(), Z.ravel()])[0].reshape(R.shape)
@@ -85,15 +85,15 @@ def test_initial_pressure_and_velocity_follow_the_bem_field(linked):
         jj, ii = np.nonzero(mask)
         pick = rng.choice(jj.size, size=min(24, jj.size), replace=False)
         jj, ii = jj[pick], ii[pick]
-        ur, uz, p = state["field"](np.c_[rc[ii], zc[jj]])
+        ur, uz, p = state.field(np.c_[rc[ii], zc[jj]])
         p_f = pr["p"][0, jj, ii]
         if tol_u is not None:
             np.testing.assert_allclose(p_f, p, rtol=tol_p)
             u_f = pr["u"][:, 0, jj, ii]
-            scale = state["jet_tip_velocity"]
+            scale = state.jet_tip_velocity
             assert np.max(np.abs(u_f[0] - ur)) < tol_u * scale and np.max(np.abs(u_f[1] - uz)) < tol_u * scale
         else:
-            dp = p - state["p_inf"]
+            dp = p - state.p_inf
             assert np.max(np.abs(p_f - p)) < tol_p * np.max(np.abs(dp)) + 1e-9
 
 
@@ -110,8 +110,8 @@ def test_jet_speed_matches_bem_over_first_ten_steps(linked):
     fluid = FluidModule(case, select("cpu"))
     fluid.load_state_dict(linked_fluid.state_dict())
     np.testing.assert_array_equal(fluid.state.q.numpy(), linked_fluid.state.q.numpy())
-    v_bem = state["jet_tip_velocity"]
-    t = state["t"]
+    v_bem = state.jet_tip_velocity
+    t = state.t
     speeds = []
     for _ in range(10):
         dt = fluid.max_dt(t)
@@ -133,13 +133,13 @@ class _StubBem:
         self.state, self.t = state, 0.0
 
     def max_dt(self, t):
-        return self.state["t"] - t if t < self.state["t"] else math.inf
+        return self.state.t - t if t < self.state.t else math.inf
 
     def step(self, t, dt):
         self.t = t + dt
 
     def handoff_ready(self):
-        return self.t >= self.state["t"]
+        return self.t >= self.state.t
 
     def handoff_state(self):
         return self.state
@@ -163,12 +163,12 @@ def test_simulation_loop_hands_off_to_the_fluid(linked):
     fluid = FluidModule(case, select("cpu"))
     bem = _StubBem(state)
     sim = Simulation(case=case, modules=[fluid, bem], fluid=fluid, bem=bem, handoff=True)
-    sim.advance(state["t"] * (1 + 1e-6))
-    assert sim.handoff_time == pytest.approx(state["t"], rel=1e-12)
+    sim.advance(state.t * (1 + 1e-6))
+    assert sim.handoff_time == pytest.approx(state.t, rel=1e-12)
     assert fluid.handoff_report is not None and fluid.state.t == pytest.approx(sim.t, rel=1e-12)
     assert fluid.state.step > 0
     s = fluid.summary(sim.series_arrays())
-    assert s["t_handoff"][0] == pytest.approx(state["t"], rel=1e-12)
+    assert s["t_handoff"][0] == pytest.approx(state.t, rel=1e-12)
 
 
 def test_restart_after_handoff_keeps_state_and_summary(linked):
@@ -180,7 +180,7 @@ def test_restart_after_handoff_keeps_state_and_summary(linked):
 
     fluid = FluidModule(case, select("cpu"))
     fluid.load_state_dict(linked_fluid.state_dict())
-    t = state["t"]
+    t = state.t
     for _ in range(2):
         dt = fluid.max_dt(t)
         fluid.step(t, dt)

@@ -41,8 +41,8 @@ def main(argv: list[str]) -> None:
     print(f"gamma={gamma} nodes={nodes} stop={m.stop} steps={m.solver.steps} cpu={time.process_time() - t0:.1f}s "
           f"t_stop/t_Rayleigh={m.solver.t / t_r:.4f} min wall gap/R0={h['wall_gap'].min() / pc.R0:.4f}")
     if ho is not None:
-        print(f"  hand-off: t/t_R={ho['t'] / t_r:.4f} tip speed={ho['jet_tip_velocity'] / u:.2f} sqrt(dp/rho) "
-              f"(R_eq/R0={ho['R_eq'] / pc.R0:.3f})")
+        print(f"  hand-off: t/t_R={ho.t / t_r:.4f} tip speed={ho.jet_tip_velocity / u:.2f} sqrt(dp/rho) "
+              f"(R_eq/R0={ho.R_eq / pc.R0:.3f})")
     jet = np.nonzero(h["jet_exists"] > 0)[0]
     for k in np.linspace(0, jet.size - 1, min(8, jet.size)).astype(int):
         i = jet[k]

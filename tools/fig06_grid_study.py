@@ -82,7 +82,7 @@ def bem_handoff(case, state_file: str | None, out: Path):
     if state_file:
         d = np.load(state_file)
         return state_from_nodes(case, d["r"], d["z"], d["phi"], float(d["t"]), float(d["R_max"])), 0.0
-    from gpucav.bem import make_module
+    from gpucav.bem.adapter import make_module
 
     t0 = time.perf_counter()
     bem = make_module(case)
@@ -94,8 +94,8 @@ def bem_handoff(case, state_file: str | None, out: Path):
     st = bem.handoff_state()
     if st is None:
         raise SystemExit(f"BEM stopped ({bem.stop}) at t = {bem.solver.t:.4e} s without a hand-off")
-    np.savez(out / "bem_handoff_nodes.npz", r=st["r"], z=st["z"], phi=st["phi"], t=st["t"], R_max=st["R_max"],
-             R_eq=st["R_eq"], jet_tip_velocity=st["jet_tip_velocity"], p_bubble=st["p_bubble"])
+    np.savez(out / "bem_handoff_nodes.npz", r=st.r, z=st.z, phi=st.phi, t=st.t, R_max=st.R_max,
+             R_eq=st.R_eq, jet_tip_velocity=st.jet_tip_velocity, p_bubble=st.p_bubble)
     return st, time.perf_counter() - t0
 
 
@@ -120,8 +120,8 @@ def run_grid(case, state, cells: int, t_after: float, device, column: bool = Fal
     c = apply_overrides(case, {"fluid.axes": axes}).checked()
     t0 = time.perf_counter()
     fm = FluidModule(c, device)
-    fm.start_from_bem(state, state["t"])
-    t, t_end, steps, jet10 = state["t"], state["t"] + t_after, 0, math.nan
+    fm.start_from_bem(state, state.t)
+    t, t_end, steps, jet10 = state.t, state.t + t_after, 0, math.nan
     zc = fm.solver.grid.centers(1)
     cols = []
     while t < t_end * (1 - 1e-14):
@@ -135,14 +135,14 @@ def run_grid(case, state, cells: int, t_after: float, device, column: bool = Fal
             cols.append(axis_column_pressure(fm))
     th, ph = np.asarray(fm.wall_axis_history).T
     k = int(np.argmax(ph))
-    p_imp, t_imp = first_impact_peak(th - state["t"], ph)
+    p_imp, t_imp = first_impact_peak(th - state.t, ph)
     return {"impact_peak": p_imp, "t_impact_peak": t_imp,
             "cells": cells, "dr_min": float(fm.solver.grid.min_spacing()), "steps": steps,
             "seconds": time.perf_counter() - t0, "handoff_seconds": fm.handoff_report.seconds,
             "gas_volume_error": fm.handoff_report.volume_error, "jet_speed_step10": jet10,
-            "peak_wall_axis_pressure": float(ph[k]), "t_peak_after_handoff": float(th[k] - state["t"]),
+            "peak_wall_axis_pressure": float(ph[k]), "t_peak_after_handoff": float(th[k] - state.t),
             "peak_wall_pressure_map": float(np.max(fm.wall.maps()["peak"])),
-            "t": (th - state["t"]).tolist(), "p": ph.tolist(), **_column_peaks(th[1:] - state["t"], cols, zc)}
+            "t": (th - state.t).tolist(), "p": ph.tolist(), **_column_peaks(th[1:] - state.t, cols, zc)}
 
 
 def _column_peaks(t, cols, zc) -> dict:
@@ -242,7 +242,7 @@ def main(argv=None) -> int:
             print(f"    sampling: first impact peak at the 2nd cell {r['impact_peak_cell2'] / 1e6:.3f} MPa, "
                   f"extrapolated to the wall {r['impact_peak_extrap'] / 1e6:.3f} MPa", flush=True)
     grid_dependence(rows)
-    summary = {"t_handoff": state["t"], "bem_jet_tip_velocity": state["jet_tip_velocity"], "t_after": t_after,
+    summary = {"t_handoff": state.t, "bem_jet_tip_velocity": state.jet_tip_velocity, "t_after": t_after,
                "bem_seconds": bem_s, "paper_peak": 4.4e6, "grids": rows}
     (out / "study.json").write_text(json.dumps(summary, indent=1))
     try:

@@ -1,32 +1,27 @@
 """Boundary-element bubble near a rigid wall (paper sections 2.1, 3.1).
 
-``make_module(case, device)`` builds the Simulation adapter: the axisymmetric
-solver (axisym.py) by default, the 3D triangular-panel solver (panel3d.py)
-when ``case.bem.geometry`` is '3d' and that solver is available.
+* ``options.py``: the Case section (BemConfig, BemGeometry, ShearFlowConfig) and ``check_case``;
+* solvers: ``axisym.py`` (meridian curve, ring kernels; with meridian.py, ring.py, jet.py) and
+  ``panel3d.py`` (triangular panels, Warp kernels in gpucav.kernels.bem; with mesh3d.py, shear.py);
+* adapters: ``module.py`` (axisymmetric) and ``module3d.py`` (3D) are the loop's modules,
+  ``adapter.make_module(case, device)`` picks one by ``case.bem.geometry``;
+* ``physics.py`` (the bubble's constants from a Case), ``handoff_fields.py`` (the hand-off state
+  for the compressible solver, gpucav.contracts.HandoffState), ``output.py`` (VTK, plots).
 """
 from __future__ import annotations
 
-from .options import BemConfig, BemGeometry, ShearFlowConfig, three_d_solver
+from .options import BemConfig, BemGeometry, ShearFlowConfig, check_case
 
 
 def make_module(case, device=None):
-    """The BEM module for ``case`` (validation has already rejected what cannot run)."""
-    if case.bem.geometry == BemGeometry.THREE_D:
-        from . import panel3d
+    """Transitional: simulation.py's build_simulation is moving to gpucav.bem.adapter.make_module.
 
-        maker = getattr(panel3d, "make_module", None)  # the 3D panel solver's own adapter
-        if maker is None:
-            raise RuntimeError("bem.geometry: '3d' needs gpucav.bem.panel3d.make_module")
-        return maker(case, device)
-    from .module import BemModule
+    Imports inside the function so that this file stays light (gpucav.config imports bem.options,
+    which runs this file); delete once nothing calls gpucav.bem.make_module.
+    """
+    from .adapter import make_module as _make
 
-    return BemModule(case, device)
+    return _make(case, device)
 
 
-def check_case(case) -> list[str]:
-    from .module import check_case as _check
-
-    return _check(case)
-
-
-__all__ = ["make_module", "check_case", "BemConfig", "BemGeometry", "ShearFlowConfig", "three_d_solver"]
+__all__ = ["BemConfig", "BemGeometry", "ShearFlowConfig", "check_case"]

@@ -3,13 +3,20 @@ from __future__ import annotations
 
 import logging
 import math
+from typing import TYPE_CHECKING
 
 import numpy as np
 
-from ..bubble import driving_breakpoints, driving_pressure
-from ..config import Case
-from .axisym import AxisymmetricBubble, BubblePhysics, Numerics, field_eval
+from ..contracts import BlowUp, HandoffState
+from ..driving import driving_breakpoints, driving_pressure
+from .axisym import AxisymmetricBubble, Numerics, field_eval
+from .handoff_fields import handoff_state, state_from_nodes
 from .jet import jet_state, kelvin_impulse_z, momentum_jet_velocity
+from .output import make_plots, surface_polydata
+from .physics import resolve_physics
+
+if TYPE_CHECKING:  # annotations only: the adapter reads the case duck-typed
+    from ..config import Case
 
 log = logging.getLogger(__name__)
 
@@ -20,40 +27,6 @@ STOP_CODES = {"running": 0.0, "handoff": 1.0, "jet_impact": 2.0, "wall_contact":
 HISTORY_KEYS = ("t", "R_eq", "z_top", "z_bottom", "jet_gap", "jet_tip_velocity", "jet_velocity", "jet_velocity_rim",
                 "jet_exists", "jet_concave", "p_bubble", "p_inf", "p_wall", "wall_gap", "kelvin_impulse_z", "dt")
 SAMPLE_KEYS = HISTORY_KEYS[1:-1]
-
-
-def resolve_physics(case: Case) -> BubblePhysics:
-    b, liq = case.bem, case.liquid
-    pv = liq.vapor_pressure if b.include_vapor else 0.0
-    sigma = liq.surface_tension if b.include_surface_tension else 0.0
-    if b.equilibrium_pressure is not None:
-        p_gas0 = b.equilibrium_pressure + 2.0 * sigma / b.R0 - pv  # at rest in equilibrium at R0
-    else:
-        p_gas0 = float(b.p_gas0)
-    d = case.driving
-    p_scale = max(abs(d.p0), abs(d.p1), abs(p_gas0 + pv), abs(d.p0 + d.amplitude), 1.0)
-    return BubblePhysics(rho=liq.density, sigma=sigma, p_vapor=pv, p_gas0=max(p_gas0, 0.0),
-                         V0=4.0 / 3.0 * math.pi * b.R0 ** 3, k=b.polytropic_k, wall=b.standoff is not None,
-                         u_ref=math.sqrt(p_scale / liq.density))
-
-
-def check_case(case: Case) -> list[str]:
-    """Cross-section checks for the BEM (called by Case.validate once wired)."""
-    p: list[str] = []
-    if case.bem is None:
-        return p
-    b = case.bem
-    if b.equilibrium_pressure is not None:
-        pv = case.liquid.vapor_pressure if b.include_vapor else 0.0
-        sigma = case.liquid.surface_tension if b.include_surface_tension else 0.0
-        if b.equilibrium_pressure + 2.0 * sigma / b.R0 - pv < 0:
-            p.append("bem.equilibrium_pressure: gives a negative gas pressure at R0 (below vapour pressure); "
-                     "raise it or set p_gas0")
-    if b.handoff_to_fluid and case.fluid is None:
-        p.append("bem.handoff_to_fluid: needs a fluid section (the compressible solver that continues the bubble)")
-    if b.p_gas0 == 0 and not b.include_vapor and min(case.driving.p0, case.driving.p1) <= 0:
-        p.append("bem.p_gas0: an empty cavity needs a positive far-field pressure to collapse")
-    return p
 
 
 class BemModule:
@@ -119,8 +92,6 @@ class BemModule:
         # once stopped the surface stays frozen at its own time (the loop's clock runs on)
 
     def _blowup(self, what: str):
-        from ..simulation import BlowUp
-
         raise BlowUp("bem", self.solver.steps, self.solver.t, "bubble surface", what)
 
     def _check_finite(self) -> None:
@@ -166,8 +137,8 @@ class BemModule:
         # stop / hand-off conditions
         if js.exists and js.gap < b.handoff_fraction * self.R_max and self._handoff is None:
             self._handoff = self._snapshot(ev, js)
-            self._handoff["jet_velocity"] = vmom
-            self._handoff["jet_velocity_rim"] = vrim
+            self._handoff.jet_velocity = vmom
+            self._handoff.jet_velocity_rim = vrim
             log.info("bem: hand-off state at t = %.6e s (jet gap %.3e m)", s.t, js.gap)
             if b.stop_at_handoff:
                 self._finish("handoff")
@@ -185,33 +156,21 @@ class BemModule:
             self.contours.append((s.t, s.r.copy(), s.z.copy()))
         log.info("bem: stopped (%s) at t = %.6e s after %d steps", why, s.t, s.steps)
 
-    def _snapshot(self, ev, js) -> dict:
+    def _snapshot(self, ev, js) -> HandoffState:
         s = self.solver
-        sol = s.field_solution(ev)
-        rho, wall, ng = self.phys.rho, self.phys.wall, self.cfg.quad_points
-
-        def field(points):
-            pts = np.atleast_2d(np.asarray(points, dtype=float))
-            return field_eval(sol, pts[:, 0], pts[:, 1], rho=rho, wall=wall, n_gauss=ng)
-
-        geo = sol[0]
-        return {"t": s.t, "r": geo.r.copy(), "z": geo.z.copy(), "phi": sol[1].copy(), "dphi_dn": sol[2].copy(),
-                "dphi_dt": sol[3].copy(), "u_r": ev.ur.copy(), "u_z": ev.uz.copy(), "p_bubble": ev.p_bubble,
-                "p_inf": ev.p_inf, "R_eq": s.equivalent_radius(ev), "R_max": self.R_max,
-                "jet_tip_velocity": js.tip_velocity, "jet_gap": js.gap, "field": field,
-                "field_doc": "field(points (n, 2) of (r, z) in the liquid [m]) -> (u_r, u_z, p) [m/s, m/s, Pa]"}
+        return handoff_state(s.field_solution(ev), ev, js, t=s.t, R_eq=s.equivalent_radius(ev), R_max=self.R_max,
+                             phys=self.phys, n_gauss=self.cfg.quad_points)
 
     def handoff_ready(self) -> bool:
         """True once the hand-off trigger has fired (the coupling loop polls this)."""
         return self._handoff is not None
 
-    def handoff_state(self, *, now: bool = False) -> dict | None:
+    def handoff_state(self, *, now: bool = False) -> HandoffState | None:
         """Bubble state for the compressible solver (None until the hand-off trigger fired).
 
-        Keys: t, r, z (meridian nodes, pole far from the wall first), phi,
-        dphi_dn, dphi_dt, u_r, u_z (surface), p_bubble, p_inf, R_eq, R_max,
-        jet_tip_velocity, jet_gap, and field(points) -> (u_r, u_z, p) in the
-        liquid.  ``now`` builds one from the present state instead.
+        See gpucav.contracts.HandoffState (meridian nodes, surface data, the liquid field
+        evaluator, the densely sampled spline and the gas reference).  ``now`` builds one from
+        the present state instead.
         """
         if now:
             ev = self.solver.current()
@@ -236,8 +195,8 @@ class BemModule:
         st["probe_history"] = np.asarray(self.probe_history).reshape(len(self.probe_history), -1)
         if self._handoff is not None:  # rebuilt from the nodes on restart
             h = self._handoff
-            st["handoff_rzphi"] = np.stack([h["r"], h["z"], h["phi"]])
-            st["handoff_t"] = np.array([h["t"], h["R_max"]])
+            st["handoff_rzphi"] = np.stack([h.r, h.z, h.phi])
+            st["handoff_t"] = np.array([h.t, h.R_max])
         if self.contours:
             st["contour_t"] = np.array([c[0] for c in self.contours])
             st["contour_n"] = np.array([c[1].size for c in self.contours])
@@ -265,8 +224,6 @@ class BemModule:
         self._last = {k: v[-1] for k, v in self.history.items()}
         self._handoff = None
         if "handoff_rzphi" in st:
-            from .handoff_fields import state_from_nodes
-
             r, z, phi = np.asarray(st["handoff_rzphi"], dtype=float)
             t_h, r_max = (float(x) for x in st["handoff_t"])
             self._handoff = state_from_nodes(self.case, r, z, phi, t_h, r_max)
@@ -301,28 +258,20 @@ class BemModule:
                     out[f"{name}_median"] = (float(np.median(vm)), "m/s")
             out["bem_jet_gap_final"] = (float(h["jet_gap"][-1]), "m")
         if self._handoff is not None:
-            out["bem_t_handoff"] = (self._handoff["t"], "s")
-            out["bem_jet_tip_velocity_handoff"] = (self._handoff["jet_tip_velocity"], "m/s")
-            out["bem_jet_velocity_handoff"] = (float(self._handoff.get("jet_velocity", math.nan)), "m/s")
-            out["bem_jet_velocity_rim_handoff"] = (float(self._handoff.get("jet_velocity_rim", math.nan)), "m/s")
+            out["bem_t_handoff"] = (self._handoff.t, "s")
+            out["bem_jet_tip_velocity_handoff"] = (self._handoff.jet_tip_velocity, "m/s")
+            out["bem_jet_velocity_handoff"] = (float(self._handoff.jet_velocity), "m/s")
+            out["bem_jet_velocity_rim_handoff"] = (float(self._handoff.jet_velocity_rim), "m/s")
         if self.stop == "jet_impact":
             out["bem_t_jet_impact"] = (self.solver.t, "s")
         return out
 
     def vtk_datasets(self, t: float) -> dict:
-        from .output import surface_polydata
-
         ev = self.solver.current()
         return {"bem_surface": surface_polydata(ev)}
 
     def plots(self, out_dir, series) -> list:
-        from .output import make_plots
-
         return make_plots(self, out_dir)
 
 
-def make_module(case: Case, device=None):
-    return BemModule(case, device)
-
-
-__all__ = ["BemModule", "make_module", "check_case", "resolve_physics", "STOP_CODES"]
+__all__ = ["BemModule", "STOP_CODES", "HISTORY_KEYS"]

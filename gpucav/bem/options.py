@@ -100,23 +100,26 @@ class BemConfig:
                      "set geometry to 'axisymmetric'")
         if self.handoff_to_fluid and not self.stop_at_handoff:
             p.append("handoff_to_fluid: needs stop_at_handoff = true (the fluid solver continues the bubble)")
-        if self.geometry == BemGeometry.THREE_D and three_d_solver() is None:
-            p.append("geometry: '3d' needs the triangular-panel solver (gpucav/bem/panel3d.py), which is not "
-                     "available in this build; use 'axisymmetric'")
         return p
 
 
-def three_d_solver():
-    """The 3D panel solver class if gpucav/bem/panel3d.py provides one, else None."""
-    try:
-        from . import panel3d  # noqa: WPS433 - optional module written separately
-    except Exception:
-        return None
-    for name in ("Bem3DSolver", "PanelBubble3D", "BemBubble3D"):
-        cls = getattr(panel3d, name, None)
-        if cls is not None:
-            return cls
-    return None
+def check_case(case) -> list[str]:
+    """Cross-section checks for the BEM (``case``: anything with bem, liquid, driving and fluid sections)."""
+    p: list[str] = []
+    if case.bem is None:
+        return p
+    b = case.bem
+    if b.equilibrium_pressure is not None:
+        pv = case.liquid.vapor_pressure if b.include_vapor else 0.0
+        sigma = case.liquid.surface_tension if b.include_surface_tension else 0.0
+        if b.equilibrium_pressure + 2.0 * sigma / b.R0 - pv < 0:
+            p.append("bem.equilibrium_pressure: gives a negative gas pressure at R0 (below vapour pressure); "
+                     "raise it or set p_gas0")
+    if b.handoff_to_fluid and case.fluid is None:
+        p.append("bem.handoff_to_fluid: needs a fluid section (the compressible solver that continues the bubble)")
+    if b.p_gas0 == 0 and not b.include_vapor and min(case.driving.p0, case.driving.p1) <= 0:
+        p.append("bem.p_gas0: an empty cavity needs a positive far-field pressure to collapse")
+    return p
 
 
-__all__ = ["BemConfig", "BemGeometry", "ShearFlowConfig", "three_d_solver"]
+__all__ = ["BemConfig", "BemGeometry", "ShearFlowConfig", "check_case"]

@@ -5,10 +5,13 @@ from pathlib import Path
 
 import numpy as np
 
+from ..io.plots import figure as _figure
+from ..io.plots import save_figure as _save
+
 
 def surface_polydata(ev, n_theta: int = 48):
     """Surface of revolution of the meridian, with phi, dphi/dn and velocity as point data."""
-    import pyvista as pv
+    import pyvista as pv  # optional heavy dependency, only for VTK output
 
     r, z = ev.geo.r, ev.geo.z
     n = r.size
@@ -28,33 +31,6 @@ def surface_polydata(ev, n_theta: int = 48):
     mesh.point_data["velocity"] = vel
     mesh.field_data["time"] = np.array([ev.t])
     return mesh.clean()
-
-
-def _save(fig, path: Path) -> Path:
-    try:
-        from ..io.plots import save_figure
-    except ImportError:  # pragma: no cover - io.plots is the lead's module
-        import os
-        import tempfile
-
-        import matplotlib.pyplot as plt
-
-        fd, tmp = tempfile.mkstemp(suffix=path.suffix, dir=path.parent)
-        os.close(fd)
-        fig.savefig(tmp, dpi=130, bbox_inches="tight")
-        plt.close(fig)
-        os.replace(tmp, path)
-        return path
-    return save_figure(fig, path)
-
-
-def _figure(*args, **kw):
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    return plt.subplots(*args, **kw)
 
 
 def make_plots(module, out_dir) -> list[Path]:

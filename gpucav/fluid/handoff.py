@@ -1,12 +1,14 @@
 """Start the compressible r-z solver from an axisymmetric BEM bubble (the paper's incompressible /
 compressible link, section 3.1.2).
 
-The BEM hand-off state (``BemModule.handoff_state()``) gives the meridian nodes (r, z) of the bubble,
-the bubble pressure and ``field(points) -> (u_r, u_z, p)``: the potential-flow velocity (gradient of
-the boundary-integral potential) and the unsteady-Bernoulli pressure at liquid points.  From it:
+The BEM hand-off state (gpucav.contracts.HandoffState) gives the meridian nodes (r, z) of the bubble,
+the bubble pressure, ``field(points) -> (u_r, u_z, p)``: the potential-flow velocity (gradient of
+the boundary-integral potential) and the unsteady-Bernoulli pressure at liquid points, the
+meridian spline sampled densely by the BEM (a polygon closed along the axis, surface points with
+their velocity) and the gas reference (p_gas0 in V0, vapour pressure).  From it:
 
-* gas volume fraction: the bubble is the region enclosed by the meridian spline closed along the
-  axis.  Cells that the contour crosses (and their neighbours) are sampled on ``sub x sub`` points
+* gas volume fraction: the bubble is the region enclosed by the polygon of the meridian spline
+  closed along the axis.  Cells that the contour crosses (and their neighbours) are sampled on ``sub x sub`` points
   weighted by r (the r-z volume element); other cells are 0 or 1 by their centre.  The resulting gas
   volume 2 pi sum(alpha r_c dr dz) is compared with the BEM volume in ``HandoffReport``.
 * gas: one uniform polytropic state at the BEM bubble pressure (gas + vapour), density from mass
@@ -30,6 +32,11 @@ import time
 from dataclasses import dataclass
 
 import numpy as np
+from matplotlib.path import Path
+from scipy.interpolate import RegularGridInterpolator
+from scipy.spatial import cKDTree
+
+from ..contracts import HandoffState
 
 log = logging.getLogger(__name__)
 
@@ -37,7 +44,6 @@ GAS_TEMPERATURE0 = 293.15  # temperature of the nucleus gas at R0, for its refer
 GAS_CONSTANT_AIR = 287.05  # specific gas constant of air [J/(kg K)]
 GAS_CONSTANT_VAPOUR = 461.5  # specific gas constant of water vapour [J/(kg K)]
 SUBSAMPLES = 8  # per axis, in cells crossed by the bubble contour
-SPLINE_POINTS_PER_ELEMENT = 24  # polygon resolution of the meridian spline
 EXACT_BOX = 3.0  # field evaluated exactly within this many R_eq of the bubble (beyond: coarse + interpolation)
 COARSE_STRIDE = 4  # far field: every 4th cell centre per axis is evaluated exactly
 NEAR_SURFACE = 1.0  # liquid points closer than this many BEM element lengths get the blended field
@@ -63,19 +69,6 @@ class HandoffReport:
 
 
 # ------------------------------------------------------------------ geometry
-def bubble_polygon(r: np.ndarray, z: np.ndarray, per_element: int = SPLINE_POINTS_PER_ELEMENT):
-    """Dense (r, z) polygon of the meridian spline, pole far from the wall first, closed along the axis."""
-    from ..bem.meridian import Meridian
-
-    geo = Meridian(np.asarray(r, float), np.asarray(z, float))
-    t = np.linspace(0.0, 1.0, per_element, endpoint=False)
-    xi = np.concatenate([geo.element_points(t).ravel(), geo.xi[-1:]])
-    pr, pz = geo.sr(xi), geo.sz(xi)
-    pr = np.maximum(pr, 0.0)
-    pr[0] = pr[-1] = 0.0
-    return pr, pz
-
-
 def polygon_volume(pr: np.ndarray, pz: np.ndarray) -> float:
     """Volume of the solid of revolution of a closed (r, z) polygon (Pappus, exact for straight edges)."""
     r1, z1 = pr, pz
@@ -86,8 +79,6 @@ def polygon_volume(pr: np.ndarray, pz: np.ndarray) -> float:
 
 def gas_fraction(grid, pr: np.ndarray, pz: np.ndarray, sub: int = SUBSAMPLES) -> np.ndarray:
     """Gas volume fraction (nj, ni) of the polygon's solid of revolution on an r-z grid."""
-    from matplotlib.path import Path
-
     path = Path(np.c_[pr, pz], closed=True)
     fr, fz = grid.faces[0], grid.faces[1]
     rc, zc = grid.centers(0), grid.centers(1)
@@ -145,22 +136,7 @@ def _evaluate(field, pts: np.ndarray, chunk: int) -> np.ndarray:
     return out
 
 
-def _surface_samples(state: dict, per_element: int = SPLINE_POINTS_PER_ELEMENT):
-    """Dense surface points with their velocity (nodes linearly interpolated) and local element length."""
-    from ..bem.meridian import Meridian
-
-    geo = Meridian(np.asarray(state["r"], float), np.asarray(state["z"], float))
-    t = np.linspace(0.0, 1.0, per_element, endpoint=False)
-    e = np.repeat(np.arange(geo.seg.size), t.size)
-    tt = np.tile(t, geo.seg.size)
-    xi = geo.xi[e] + geo.seg[e] * tt
-    ur, uz = np.asarray(state["u_r"], float), np.asarray(state["u_z"], float)
-    vr = (1 - tt) * ur[e] + tt * ur[e + 1]
-    vz = (1 - tt) * uz[e] + tt * uz[e + 1]
-    return np.c_[np.maximum(geo.sr(xi), 0.0), geo.sz(xi)], np.c_[vr, vz], geo.seg[e]
-
-
-def _near_surface_fields(state: dict, pts: np.ndarray, chunk: int, near_factor: float = NEAR_SURFACE):
+def _near_surface_fields(state: HandoffState, pts: np.ndarray, chunk: int, near_factor: float = NEAR_SURFACE):
     """BEM field at liquid points; within ``near_factor`` element lengths of the surface, a blend.
 
     Very close to the surface the field integrals lose accuracy (the potential is linear on elements
@@ -170,15 +146,13 @@ def _near_surface_fields(state: dict, pts: np.ndarray, chunk: int, near_factor: 
     between the bubble pressure (the fluid model's interface condition, no surface tension) and the
     field pressure at d = delta.
     """
-    from scipy.spatial import cKDTree
-
-    sp, sv, seg = _surface_samples(state)
+    sp, sv, seg = state.surface_points, state.surface_velocity, state.surface_element_length
     d, k = cKDTree(sp).query(pts)
     delta = near_factor * seg[k]
     close = d < delta
     out = np.empty((pts.shape[0], 3))
     far = ~close
-    out[far] = _evaluate(state["field"], pts[far], chunk)
+    out[far] = _evaluate(state.field, pts[far], chunk)
     if close.any():
         xs = sp[k[close]]
         dirn = pts[close] - xs
@@ -186,14 +160,14 @@ def _near_surface_fields(state: dict, pts: np.ndarray, chunk: int, near_factor: 
         dirn = dirn / np.maximum(nrm, 1e-300)[:, None]
         xd = xs + delta[close][:, None] * dirn
         xd[:, 0] = np.abs(xd[:, 0])
-        fd = _evaluate(state["field"], xd, chunk)
+        fd = _evaluate(state.field, xd, chunk)
         w = (d[close] / delta[close])[:, None]
         out[close, :2] = (1 - w) * sv[k[close]] + w * fd[:, :2]
-        out[close, 2] = (1 - w[:, 0]) * float(state["p_bubble"]) + w[:, 0] * fd[:, 2]
+        out[close, 2] = (1 - w[:, 0]) * float(state.p_bubble) + w[:, 0] * fd[:, 2]
     return out
 
 
-def liquid_fields(state: dict, grid, outside: np.ndarray, *, chunk: int = 1024,
+def liquid_fields(state: HandoffState, grid, outside: np.ndarray, *, chunk: int = 1024,
                   exact_box: float = EXACT_BOX, stride: int = COARSE_STRIDE):
     """(u_r, u_z, p) at the cell centres marked ``outside`` (nj, ni); NaN elsewhere.
 
@@ -203,7 +177,7 @@ def liquid_fields(state: dict, grid, outside: np.ndarray, *, chunk: int = 1024,
     """
     rc, zc = grid.centers(0), grid.centers(1)
     R, Z = np.meshgrid(rc, zc)
-    r, z, Req = state["r"], state["z"], state["R_eq"]
+    r, z, Req = state.r, state.z, state.R_eq
     zmid = 0.5 * (np.max(z) + np.min(z))
     box = (R <= np.max(r) + exact_box * Req) & (np.abs(Z - zmid) <= 0.5 * np.ptp(z) + exact_box * Req)
     out = np.full((3,) + R.shape, np.nan)
@@ -215,9 +189,7 @@ def liquid_fields(state: dict, grid, outside: np.ndarray, *, chunk: int = 1024,
         si = np.unique(np.r_[np.arange(0, rc.size, stride), rc.size - 1])
         sj = np.unique(np.r_[np.arange(0, zc.size, stride), zc.size - 1])
         CR, CZ = np.meshgrid(rc[si], zc[sj])
-        cvals = _evaluate(state["field"], np.c_[CR.ravel(), CZ.ravel()], chunk).reshape(sj.size, si.size, 3)
-        from scipy.interpolate import RegularGridInterpolator
-
+        cvals = _evaluate(state.field, np.c_[CR.ravel(), CZ.ravel()], chunk).reshape(sj.size, si.size, 3)
         for c in range(3):
             f = RegularGridInterpolator((zc[sj], rc[si]), cvals[..., c], method="linear")
             out[c, far] = f(np.c_[Z[far], R[far]])
@@ -227,7 +199,7 @@ def liquid_fields(state: dict, grid, outside: np.ndarray, *, chunk: int = 1024,
 
 
 # ------------------------------------------------------------------ the hand-off
-def handoff_conserved(solver, state: dict, *, gas: int, liquid: int, rho_gas: float, t: float,
+def handoff_conserved(solver, state: HandoffState, *, gas: int, liquid: int, rho_gas: float, t: float,
                       sub: int = SUBSAMPLES, chunk: int = 1024):
     """Interior conserved variables q (nvar, 1, nj, ni) of the r-z solver from a BEM hand-off state."""
     t0 = time.perf_counter()
@@ -235,10 +207,8 @@ def handoff_conserved(solver, state: dict, *, gas: int, liquid: int, rho_gas: fl
     if g.geometry != "2d_axisymmetric":
         raise ValueError("fluid: the BEM hand-off needs a 2d_axisymmetric grid")
     eps = solver.cfg.alpha_min
-    pr, pz = bubble_polygon(state["r"], state["z"])
+    pr, pz = state.polygon_r, state.polygon_z
     ag = np.clip(gas_fraction(g, pr, pz, sub), 0.0, 1.0)
-    from matplotlib.path import Path
-
     rc, zc = g.centers(0), g.centers(1)
     R, Z = np.meshgrid(rc, zc)
     inside_c = Path(np.c_[pr, pz], closed=True).contains_points(np.c_[R.ravel(), Z.ravel()]).reshape(R.shape)
@@ -246,13 +216,13 @@ def handoff_conserved(solver, state: dict, *, gas: int, liquid: int, rho_gas: fl
     ur, uz, pl = fields
     # centres inside the bubble: nearest surface node velocity, bubble pressure
     if inside_c.any():
-        sr, sz = np.asarray(state["r"]), np.asarray(state["z"])
+        sr, sz = np.asarray(state.r), np.asarray(state.z)
         d2 = (R[inside_c][:, None] - sr[None]) ** 2 + (Z[inside_c][:, None] - sz[None]) ** 2
         k = np.argmin(d2, axis=1)
-        ur[inside_c] = np.asarray(state["u_r"])[k]
-        uz[inside_c] = np.asarray(state["u_z"])[k]
-        pl[inside_c] = state["p_bubble"]
-    pg = float(state["p_bubble"])
+        ur[inside_c] = np.asarray(state.u_r)[k]
+        uz[inside_c] = np.asarray(state.u_z)[k]
+        pl[inside_c] = state.p_bubble
+    pg = float(state.p_bubble)
     alpha = np.full((n,) + R.shape, eps)
     alpha[gas] = np.clip(ag, eps, 1.0 - (n - 1) * eps)
     alpha[liquid] = 1.0 - alpha[gas] - (n - 2) * eps
@@ -275,26 +245,23 @@ def handoff_conserved(solver, state: dict, *, gas: int, liquid: int, rho_gas: fl
     E = rhoe.sum(axis=0) + 0.5 * rho_mix * (u * u).sum(axis=0)
     q = np.concatenate([alpha, mass, rhoe, mom, E[None]], axis=0)[:, None]  # (nvar, 1, nj, ni)
     vol = g.cell_volumes()[0] * 2.0 * math.pi
-    rep = HandoffReport(t=t, bem_volume=4.0 / 3.0 * math.pi * state["R_eq"] ** 3,
+    rep = HandoffReport(t=t, bem_volume=4.0 / 3.0 * math.pi * state.R_eq ** 3,
                         gas_volume=float((ag * vol).sum()), p_bubble=pg, rho_gas=rho_gas,
-                        jet_tip_velocity=float(state.get("jet_tip_velocity", math.nan)), exact_points=n_exact,
+                        jet_tip_velocity=float(state.jet_tip_velocity), exact_points=n_exact,
                         interpolated_points=n_interp, seconds=time.perf_counter() - t0)
     return q, rep
 
 
-def gas_reference_density(case) -> tuple[float, float, float]:
+def gas_reference_density(state: HandoffState) -> tuple[float, float, float]:
     """(rho_g0 [kg/m^3], V0 [m^3], rho_v [kg/m^3]) of the BEM bubble content.
 
-    The nucleus gas is air at GAS_TEMPERATURE0 and the BEM's initial gas pressure in the initial
-    volume V0 (its mass is conserved: rho = rho_g0 V0 / V); the vapour, which the BEM holds at the
+    The nucleus gas is air at GAS_TEMPERATURE0 and the BEM's initial gas pressure (state.p_gas0) in
+    the initial volume V0 (state.V0) (its mass is conserved: rho = rho_g0 V0 / V); the vapour, which the BEM holds at the
     vapour pressure (evaporating or condensing as the bubble changes), adds its saturated density
     p_v / (R_v T) (0.0173 kg/m^3 for water at 20 C) -- the whole content of a bubble grown 40-fold.
     """
-    from ..bem.module import resolve_physics
-
-    phys = resolve_physics(case)
-    rho_v = phys.p_vapor / (GAS_CONSTANT_VAPOUR * GAS_TEMPERATURE0)
-    return phys.p_gas0 / (GAS_CONSTANT_AIR * GAS_TEMPERATURE0), phys.V0, rho_v
+    rho_v = state.p_vapor / (GAS_CONSTANT_VAPOUR * GAS_TEMPERATURE0)
+    return state.p_gas0 / (GAS_CONSTANT_AIR * GAS_TEMPERATURE0), state.V0, rho_v
 
 
 def material_roles(cfg) -> tuple[int, int]:
@@ -329,7 +296,7 @@ def axis_jet_tip(prims: dict, grid, gas: int) -> tuple[float, float]:
     return float(zc[j] + s * (zc[j + 1] - zc[j])), float(-uz[j + 1])
 
 
-__all__ = ["HandoffReport", "bubble_polygon", "polygon_volume", "gas_fraction", "density_at_pressure",
+__all__ = ["HandoffReport", "polygon_volume", "gas_fraction", "density_at_pressure",
            "liquid_fields", "handoff_conserved", "gas_reference_density", "material_roles", "axis_jet_tip",
            "GAS_TEMPERATURE0", "GAS_CONSTANT_AIR", "GAS_CONSTANT_VAPOUR", "enable_handoff", "first_impact_peak"]
 
