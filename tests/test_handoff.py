@@ -196,7 +196,7 @@ def test_restart_after_handoff_keeps_state_and_summary(linked):
 def test_fig07_bem_handoff_start_is_a_valid_linked_case():
     """fig07's start='bem_handoff' option: a valid Case whose BEM hands off to the fluid, with fig31's
     ambient drop and the 10 MPa collapse pressure after T_DRIVE + T_RISE; the default stays the stand-in."""
-    from gpucav.bubble import driving_pressure
+    from gpucav.driving import driving_pressure
 
     mod = load_module("fig07_strong_collapse_wall")
     case = mod.make_case(start="bem_handoff").checked()

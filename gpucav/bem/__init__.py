@@ -13,15 +13,4 @@ from __future__ import annotations
 from .options import BemConfig, BemGeometry, ShearFlowConfig, check_case
 
 
-def make_module(case, device=None):
-    """Transitional: simulation.py's build_simulation is moving to gpucav.bem.adapter.make_module.
-
-    Imports inside the function so that this file stays light (gpucav.config imports bem.options,
-    which runs this file); delete once nothing calls gpucav.bem.make_module.
-    """
-    from .adapter import make_module as _make
-
-    return _make(case, device)
-
-
 __all__ = ["BemConfig", "BemGeometry", "ShearFlowConfig", "check_case"]

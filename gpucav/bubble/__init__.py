@@ -12,5 +12,3 @@ from .options import BubbleModel, SphericalBubbleConfig
 __all__ = ["RAYLEIGH_FACTOR", "BubbleParams", "SphericalBubble", "gilmore_accel", "keller_herring_accel",
            "minnaert_frequency", "rayleigh_time", "rp_accel", "rp_energy", "BubbleModel", "SphericalBubbleConfig"]
 
-# TEMPORARY (issue 9 transition): the driving pressure moved to gpucav.driving; removed once no module uses it here.
-from ..driving import driving_breakpoints, driving_pressure  # noqa: E402,F401

@@ -6,7 +6,7 @@ import math
 
 import numpy as np
 
-from ..contracts import BlowUp, WallLoad
+from ..contracts import BlowUp, HandoffState, WallLoad
 from ..io.plots import figure, save_figure
 from .boundaries import p_inf
 from .handoff import HandoffReport, first_impact_peak, gas_reference_density, handoff_conserved, material_roles
@@ -47,7 +47,7 @@ class FluidModule:
             self.wall.accumulate(0.0)
 
     # ------------------------------------------------------- BEM hand-off
-    def start_from_bem(self, state: dict, t: float) -> None:
+    def start_from_bem(self, state: HandoffState, t: float) -> None:
         """Replace the fluid state by the BEM hand-off state at time t (see gpucav/fluid/handoff.py).
 
         Gas: the first ideal-gas material at the BEM bubble pressure, density rho_g0 V0 / V + rho_vapour; liquid:
