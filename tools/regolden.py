@@ -15,17 +15,22 @@ import sys
 import time
 from pathlib import Path
 
+from gpucav import __version__, cases
+from gpucav.device import select
+from gpucav.io import atomic
+from gpucav.runner import _versions, git_hash
+from gpucav.simulation import build_simulation
+from gpucav.verification.golden import compare
+
 ROOT = Path(__file__).resolve().parents[1]
 GOLDEN = ROOT / "tests" / "golden"
 
 
-def run_small(name: str, overrides: dict[str, str], params: dict[str, str]) -> tuple[dict, object]:
-    from gpucav import cases
-    from gpucav.device import select
-    from gpucav.simulation import build_simulation
-
+def run_small(name: str, overrides: dict[str, str], params: dict[str, str],
+              device: str = "cpu") -> tuple[dict, object]:
+    """The golden's run: build, advance to t_end, summary as {key: {'value', 'unit'}} (non-finite -> None)."""
     case = cases.build(name, overrides, params)
-    sim = build_simulation(case, select("cpu"))
+    sim = build_simulation(case, select(device))
     sim.advance()
     summary = {k: {"value": (float(v) if v == v and abs(float(v)) != float("inf") else None), "unit": u}
                for k, (v, u) in sim.summary().items()}
@@ -48,15 +53,10 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--check", action="store_true", help="compare with the stored golden, write nothing")
     a = ap.parse_args(argv)
 
-    from gpucav import __version__
-    from gpucav.cases import parse_sets
-    from gpucav.runner import _versions, git_hash
-    from gpucav.verification.golden import compare
-
     path = GOLDEN / f"{a.case}.json"
     old = json.loads(path.read_text()) if path.exists() else {}
-    overrides = parse_sets(a.set) if a.set else old.get("overrides", {})
-    params = parse_sets(a.param) if a.param else old.get("params", {})
+    overrides = cases.parse_sets(a.set) if a.set else old.get("overrides", {})
+    params = cases.parse_sets(a.param) if a.param else old.get("params", {})
     t0 = time.perf_counter()
     summary, case = run_small(a.case, overrides, params)
     wall = time.perf_counter() - t0
@@ -66,8 +66,6 @@ def main(argv: list[str] | None = None) -> int:
         return 1 if problems else 0
     if not a.why:
         ap.error("--why is required when writing a golden")
-    from gpucav.io import atomic
-
     data = {
         "case": a.case, "overrides": overrides, "params": params,
         "command": command(a.case, overrides, params),

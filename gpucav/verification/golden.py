@@ -55,7 +55,33 @@ def tolerance_for(key: str, has_coating: bool = False) -> Tolerance:
     raise LookupError(key)  # unreachable: the last row matches everything
 
 
-def compare(golden: dict[str, dict], now: dict[str, dict], has_coating: bool = False) -> list[str]:
+#: A CUDA run against the CPU float64 golden (tests/test_gpu_parity*.py): (kind, key pattern, tolerance).
+GPU_TOLERANCES: dict[str, list[tuple[str, str | None, Tolerance]]] = {
+    "float64": [
+        ("count", TOLERANCES[0][1], Tolerance("count", 0.0, 0.0, "the same float64 arithmetic takes the same path")),
+        ("default", None, Tolerance(
+            "gpu-float64", 1e-7, 1e-300,
+            "same float64 algorithm, but nvcc contracts a*b+c into FMAs and CUDA's transcendentals "
+            "differ from the host libm in the last bit; a CI-sized run of a few tens of steps grows "
+            "that to ~1e-10..1e-9 (1e-7 leaves room for the steep collapse cases)")),
+    ],
+    "float32": [
+        ("count", TOLERANCES[0][1], Tolerance(
+            "count-float32", 0.05, 1.0,
+            "dt comes from the float32 CFL reduction, so the step count may differ by one")),
+        ("default", None, Tolerance(
+            "gpu-float32", 5e-3, 1e-30,
+            "float32 keeps ~7 digits; differences of a pressure-relaxed, shock-capturing run of a few "
+            "tens of steps against float64 are ~1e-5..1e-3 relative (quantities that are differences "
+            "of nearly equal numbers, such as small errors against a reference, may be looser)")),
+    ],
+}
+
+
+def compare(golden: dict[str, dict], now: dict[str, dict], has_coating: bool = False,
+            gpu_precision: str | None = None, loose: tuple[str, ...] = ()) -> list[str]:
+    """Every difference beyond its tolerance; ``gpu_precision`` ('float64'/'float32') selects the CUDA-vs-CPU
+    table; keys matching a pattern in ``loose`` (e.g. error norms near zero) are only checked for finiteness."""
     """Every difference between two summaries ({key: {'value', 'unit'}}) beyond its tolerance."""
     problems = []
     for key in sorted(set(golden) | set(now)):
@@ -73,8 +99,17 @@ def compare(golden: dict[str, dict], now: dict[str, dict], has_coating: bool = F
             if (gv is None) != (nv is None):
                 problems.append(f"{key}: {gv!r} -> {nv!r}")
             continue
-        tol = tolerance_for(key, has_coating)
+        if any(re.search(pat, key) for pat in loose):
+            continue
+        tol = tolerance_for(key, has_coating) if gpu_precision is None else _gpu_tolerance(key, gpu_precision)
         if not math.isclose(float(nv), float(gv), rel_tol=tol.rtol, abs_tol=tol.atol):
             rel = abs(nv - gv) / max(abs(gv), 1e-300)
             problems.append(f"{key}: {gv!r} -> {nv!r} (rel {rel:.2e} > {tol.rtol:g}, kind {tol.kind}: {tol.why})")
     return problems
+
+
+def _gpu_tolerance(key: str, precision: str) -> Tolerance:
+    for _kind, pattern, tol in GPU_TOLERANCES[precision]:
+        if pattern is None or re.search(pattern, key):
+            return tol
+    raise LookupError(key)
