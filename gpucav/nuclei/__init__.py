@@ -1,0 +1,11 @@
+"""Euler-Lagrange tracked nuclei (paper sections 2.2.1-2.2.2, eq. 15-17).
+
+``options.py`` is the Case section, ``solver.py`` the device state and operations (no Case),
+``adapter.py`` the coupling loop's module, ``bench.py`` the benchmark; kernels in
+``gpucav.kernels.nuclei``.
+"""
+from __future__ import annotations
+
+from .options import InflowInjection, NucleiConfig, Nucleus, SeedRegion, SizeConfig, SizeDistribution, check_case
+
+__all__ = ["NucleiConfig", "Nucleus", "SeedRegion", "InflowInjection", "SizeConfig", "SizeDistribution", "check_case"]

@@ -1,0 +1,143 @@
+"""The nuclei's Case section (``Case.nuclei``): tracked Euler-Lagrange bubbles (paper section 2.2.1-2.2.2)."""
+from __future__ import annotations
+
+import enum
+from dataclasses import dataclass, field
+
+from ..schema import in_range, positive
+
+
+class SizeDistribution(str, enum.Enum):
+    """Equilibrium-radius distribution of seeded nuclei."""
+
+    MONODISPERSE = "monodisperse"  # every R0 = R_median
+    LOG_NORMAL = "log_normal"  # ln R0 ~ N(ln R_median, ln_sigma^2), clipped to [R_min, R_max]
+    POWER_LAW = "power_law"  # p(R0) ~ R0^-power_exponent on [R_min, R_max]
+
+
+@dataclass(frozen=True)
+class Nucleus:
+    """One nucleus placed by hand."""
+
+    position: tuple[float, float, float] = (0.0, 0.0, 0.0)  # centre [m]
+    R0: float = 10e-6  # radius at t = 0 [m]
+    velocity: tuple[float, float, float] = (0.0, 0.0, 0.0)  # [m/s]
+    equilibrium_pressure: float | None = None  # liquid pressure it is in equilibrium with at R0 [Pa]; None: NucleiConfig's
+
+    def problems(self) -> list[str]:
+        return positive(self.R0, "R0", "m")
+
+
+@dataclass(frozen=True)
+class SizeConfig:
+    """A size distribution."""
+
+    distribution: SizeDistribution = SizeDistribution.LOG_NORMAL
+    R_median: float = 10e-6  # median (monodisperse: the) radius [m]
+    ln_sigma: float = 0.3  # standard deviation of ln R0 [-]
+    R_min: float = 1e-6  # smallest radius [m]
+    R_max: float = 100e-6  # largest radius [m]
+    power_exponent: float = 3.0  # exponent of the power law [-]
+
+    def problems(self) -> list[str]:
+        p = positive(self.R_median, "R_median", "m") + positive(self.R_min, "R_min", "m")
+        if not self.R_max > self.R_min:
+            p.append(f"R_max: must be > R_min, got {self.R_max} <= {self.R_min}")
+        return p + in_range(self.ln_sigma, "ln_sigma", 0.0, 5.0)
+
+
+@dataclass(frozen=True)
+class SeedRegion:
+    """Random nuclei, uniform in a box, with a size distribution (numpy's PCG64 with ``seed``)."""
+
+    lo: tuple[float, float, float] = (0.0, 0.0, 0.0)  # box corner [m]
+    hi: tuple[float, float, float] = (1e-3, 1e-3, 1e-3)  # opposite corner [m]
+    count: int = 0  # number of nuclei [-]
+    sphere: bool = False  # keep only the ball inscribed in the box (a spherical cloud)
+    min_spacing: float = 0.0  # reject candidates closer than this to an accepted one [m] (O(n^2): clouds only)
+    size: SizeConfig = field(default_factory=SizeConfig)
+    seed: int = 1
+
+    def problems(self) -> list[str]:
+        p = in_range(self.count, "count", 0, 10**8)
+        if any(not b > a for a, b in zip(self.lo, self.hi)):
+            p.append(f"hi: must exceed lo on every axis, got lo={self.lo}, hi={self.hi}")
+        return p
+
+
+@dataclass(frozen=True)
+class InflowInjection:
+    """Nuclei injected at a rate through part of a face (uniform on the rectangle [lo, hi] of that face)."""
+
+    side: str = "x_lo"  # grid side the nuclei enter through
+    lo: tuple[float, float, float] = (0.0, 0.0, 0.0)  # rectangle corner on the face [m]
+    hi: tuple[float, float, float] = (0.0, 1e-3, 1e-3)  # opposite corner [m]
+    rate: float = 0.0  # nuclei per second [1/s]
+    velocity: tuple[float, float, float] = (0.0, 0.0, 0.0)  # initial velocity [m/s]
+    size: SizeConfig = field(default_factory=SizeConfig)
+    seed: int = 2
+
+    def problems(self) -> list[str]:
+        p = [] if self.rate >= 0 else [f"rate: must be >= 0 1/s, got {self.rate}"]
+        if self.side not in ("x_lo", "x_hi", "y_lo", "y_hi", "z_lo", "z_hi"):
+            p.append(f"side: must be one of x_lo..z_hi, got {self.side!r}")
+        return p
+
+
+@dataclass(frozen=True)
+class NucleiConfig:
+    """Tracked nuclei: eq. 15 radial dynamics, eq. 16-17 motion, Gaussian projection onto the fluid grid."""
+
+    bubbles: tuple[Nucleus, ...] = ()  # nuclei placed by hand
+    regions: tuple[SeedRegion, ...] = ()  # random seeding
+    inflow: InflowInjection | None = None  # injection through a face
+    capacity: int = 0  # device slots [-]; 0: seeded count + injections over t_end (+10 %)
+    equilibrium_pressure: float = 101325.0  # default liquid pressure the nuclei are in equilibrium with at R0 [Pa]
+    polytropic_k: float = 1.4  # gas polytropic exponent (eq. 6) [-]
+    include_vapor: bool = True
+    include_surface_tension: bool = True
+    include_viscosity: bool = True
+    two_way: bool = True  # deposit the void fraction, its rate and the drag reaction into the fluid
+    self_correction: bool = True  # remove the bubble's own deposited near field from p_enc (Maeda & Colonius 2018)
+    kernel_width: float = 1.0  # sigma = kernel_width * max(dx_ref, R), dx_ref = (dx dy dz)^(1/3) [-]
+    max_stencil: int = 6  # cap on the stencil half-width ceil(3 sigma / dx) [cells]
+    move: bool = True  # integrate the motion (eq. 16); False pins the nuclei
+    lift_coefficient: float = 0.5  # C_L of eq. 16 [-]
+    gravity: tuple[float, float, float] = (0.0, 0.0, -9.81)  # [m/s^2]
+    rtol: float = 1e-6  # sub-step relative tolerance [-]
+    atol_radius: float = 1e-12  # absolute tolerance on R and on positions [m]
+    atol_velocity: float = 1e-7  # absolute tolerance on the bubble velocity [m/s]
+    max_substeps: int = 20000  # sub-step tries per bubble per flow step; past it: 8 forced steps, counted [-]
+    max_volume_change: float = 0.05  # limits the flow step: dt <= this * R / (3 |dR/dt|) (two-way) [-]
+    alpha_max: float = 0.5  # void fraction used in the sources is clipped here [-]
+
+    def problems(self) -> list[str]:
+        p = in_range(self.polytropic_k, "polytropic_k", 1.0, 5.0 / 3.0)
+        p += in_range(self.kernel_width, "kernel_width", 0.1, 10.0) + in_range(self.max_stencil, "max_stencil", 1, 32)
+        p += in_range(self.rtol, "rtol", 1e-12, 1e-2) + positive(self.atol_radius, "atol_radius", "m")
+        p += positive(self.atol_velocity, "atol_velocity", "m/s") + in_range(self.max_substeps, "max_substeps", 8, 10**8)
+        p += positive(self.max_volume_change, "max_volume_change") + in_range(self.alpha_max, "alpha_max", 0.0, 0.9)
+        p += positive(self.equilibrium_pressure, "equilibrium_pressure", "Pa") + in_range(self.capacity, "capacity", 0, 10**9)
+        return p
+
+
+def check_case(case) -> list[str]:
+    """Cross-section checks: nuclei need a uniform 3D Cartesian fluid grid."""
+    nc = getattr(case, "nuclei", None)
+    if nc is None:
+        return []
+    fl = getattr(case, "fluid", None)
+    if fl is None:
+        return ["nuclei: needs a fluid section (the nuclei sample and drive the fluid grid)"]
+    p = []
+    if fl.geometry.value != "3d":
+        p.append(f"nuclei: needs fluid.geometry '3d', got {fl.geometry.value!r}")
+    for a, ax in enumerate(fl.axes):
+        if getattr(ax, "stretch", 0.0):
+            p.append(f"nuclei: fluid.axes.{a} must be uniform (stretch 0) for the nuclei kernels")
+    if not (nc.bubbles or any(r.count for r in nc.regions) or (nc.inflow is not None and nc.inflow.rate > 0)):
+        p.append("nuclei: no nuclei (set bubbles, regions or inflow)")
+    return p
+
+
+__all__ = ["NucleiConfig", "Nucleus", "SeedRegion", "InflowInjection", "SizeConfig", "SizeDistribution", "check_case"]

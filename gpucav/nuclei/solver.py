@@ -1,0 +1,219 @@
+"""NucleiSolver: device state of the tracked nuclei and their sample / step / deposit / source operations.
+
+Works on arrays and option sections (no Case).  Per coupled step (gpucav.simulation):
+
+    sample(view)  kernel-weighted p, u, grad p, vorticity, void fraction at every nucleus from the fluid at
+                  t + dt; p_enc = that p minus the bubble's own deposited near field (self_correction)
+    step(t, dt)   eq. 15 + eq. 16 per nucleus with adaptive Dormand-Prince sub-steps, p_enc linear between
+                  the samples at t and t + dt (so dp_enc/dt, the Keller-Miksis term, is the secant slope)
+    deposit()     void fraction, its rate and the drag/lift reaction on the grid (fixed-order gather)
+    source(...)   the fluid's SourceHook: the deposited field as volumetric sources (kernels/nuclei/projection.py)
+
+Determinism: the deposit sorts the nuclei by home cell (Warp's radix sort, stable) and each cell sums its
+neighbours' nuclei in (cell, sorted position) order; the only atomics are integer counters and float
+maxima, which do not depend on the order.  So a run repeats bitwise on one device for any count that fits
+(the sort keys are int32: up to 2^31 - 1 cells; capacity up to 10^9 slots).
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import warp as wp
+
+from ..kernels.nuclei import NFIELD, kernels_for
+from .options import NucleiConfig
+
+SIDE_CODES = {"wall": 1, "symmetry": 2}
+STATE_FIELDS = ("pos", "vel", "R", "Rd", "Rdd", "R0", "pg0", "share", "active", "ident", "onplane", "hlast",
+                "p_old", "ext")
+
+
+@dataclass
+class GridInfo:
+    """What the nuclei need of a uniform 3D fluid grid."""
+
+    lo: tuple[float, float, float]
+    hi: tuple[float, float, float]
+    cells: tuple[int, int, int]
+    halos: tuple[int, int, int]
+    sides: tuple[int, ...]  # code per side x_lo, x_hi, y_lo, y_hi, z_lo, z_hi: 0 open, 1 wall, 2 symmetry
+
+    @property
+    def dx(self) -> tuple[float, float, float]:
+        return tuple((b - a) / n for a, b, n in zip(self.lo, self.hi, self.cells))
+
+    @classmethod
+    def from_grid(cls, grid, side_kinds: dict[str, str]) -> "GridInfo":
+        lo = tuple(float(grid.faces[a][0]) for a in range(3))
+        hi = tuple(float(grid.faces[a][-1]) for a in range(3))
+        names = ("x_lo", "x_hi", "y_lo", "y_hi", "z_lo", "z_hi")
+        return cls(lo, hi, tuple(grid.cells), tuple(grid.halos), tuple(SIDE_CODES.get(side_kinds[s], 0) for s in names))
+
+
+@dataclass(frozen=True)
+class LiquidProps:
+    rho: float
+    c: float
+    mu: float
+    sigma: float
+    pv: float
+
+
+class NucleiSolver:
+    """Nuclei state (float64 device arrays of ``capacity`` slots) and the kernels that advance it."""
+
+    def __init__(self, cfg: NucleiConfig, liquid: LiquidProps, grid: GridInfo, *, capacity: int,
+                 real=wp.float64, device: str = "cpu"):
+        self.cfg, self.liquid, self.grid, self.device = cfg, liquid, grid, device
+        self.capacity = max(int(capacity), 1)
+        self.k = kernels_for(real)
+        n, dev = self.capacity, device
+        f64, v3 = wp.float64, wp.vec3d
+        z = lambda dt=f64, shape=n: wp.zeros(shape, dtype=dt, device=dev)  # noqa: E731
+        self.pos, self.vel = z(v3), z(v3)
+        self.R, self.Rd, self.Rdd, self.R0, self.pg0, self.share = z(), z(), z(), z(), z(), z()
+        self.active, self.ident, self.onplane = z(wp.int32), z(wp.int32), z(wp.int32)
+        self.hlast, self.p_old, self.p_new = z(), z(), z()
+        self.ext = wp.array(np.tile([0, 0, 0, 0, 0, 0, 1e30], (n, 1)).astype(np.float64), dtype=f64, device=dev)
+        self.u_s, self.gp_s, self.om_s, self.a_s = z(v3), z(v3), z(v3), z()
+        self.sigma, self.home, self.znorm = z(), z(wp.vec3i), z(v3)
+        self.vol, self.vrate, self.force = z(), z(), z(v3)
+        self.keys, self.order = z(wp.int32, 2 * n), z(wp.int32, 2 * n)
+        nx, ny, nz = grid.cells
+        self.cell_count = nx * ny * nz
+        self.start, self.end = z(wp.int32, self.cell_count + 1), z(wp.int32, self.cell_count + 1)
+        self.field = wp.zeros((NFIELD, nz, ny, nx), dtype=f64, device=dev)
+        self.maxima = z(wp.int32, 1)
+        self.rate = z(f64, 1)
+        self.counters = z(wp.int32, 2)  # sub-step cap hits, removals
+        self.substeps = z(wp.int32)
+        self.used = 0  # slots filled so far (slots are never reused: ids stay in order)
+        self.sampled = False  # p_old holds a sample
+        self.cap_hit_bubbles = 0  # total over the run of (bubble, flow step) pairs that hit max_substeps
+        L = self.k.Liquid()
+        L.rho, L.c, L.mu, L.sigma, L.pv = liquid.rho, liquid.c, liquid.mu, liquid.sigma, liquid.pv
+        L.k, L.lift, L.g, L.move = cfg.polytropic_k, cfg.lift_coefficient, wp.vec3d(*cfg.gravity), int(cfg.move)
+        self.L = L
+        g = grid
+        self._lo, self._dx = wp.vec3d(*g.lo), wp.vec3d(*g.dx)
+        self._hi, self._n, self._h = wp.vec3d(*g.hi), wp.vec3i(*g.cells), wp.vec3i(*g.halos)
+        packed = sum(code << (2 * i) for i, code in enumerate(g.sides))
+        self._sides = wp.vec2i(packed, 0)
+
+    # -------------------------------------------------------------- seeding
+    def add(self, pos: np.ndarray, R0: np.ndarray, vel: np.ndarray, p_eq: np.ndarray) -> None:
+        """Put nuclei in the next free slots, at rest radially, in equilibrium with p_eq at R0:
+        p_gas0 = p_eq + 2 sigma / R0 - p_v.  A nucleus whose centre lies on a symmetry plane is shared with
+        its image(s): it deposits share = 2^-(planes) of its volume (the images fill the rest by folding)."""
+        m = len(R0)
+        if m == 0:
+            return
+        if self.used + m > self.capacity:
+            raise ValueError(f"nuclei: capacity {self.capacity} exceeded ({self.used} + {m}); raise nuclei.capacity")
+        sl = slice(self.used, self.used + m)
+        pos = np.asarray(pos, dtype=np.float64).reshape(m, 3)
+        R0 = np.asarray(R0, dtype=np.float64)
+        onplane = np.zeros(m, dtype=np.int32)
+        tol = 1e-9 * min(self.grid.dx)
+        for i, code in enumerate(self.grid.sides):
+            a, sd = divmod(i, 2)
+            face = (self.grid.lo, self.grid.hi)[sd][a]
+            if code == 2:
+                onplane |= (np.abs(pos[:, a] - face) <= tol).astype(np.int32) << i
+        share = 0.5 ** np.array([bin(int(x)).count("1") for x in onplane], dtype=np.float64)
+        lq = self.liquid
+        pg0 = np.asarray(p_eq, dtype=np.float64) + 2.0 * lq.sigma / R0 - lq.pv
+        h = self.host_state()
+        h["pos"][sl], h["vel"][sl], h["R"][sl], h["Rd"][sl], h["Rdd"][sl] = pos, vel, R0, 0.0, 0.0
+        h["R0"][sl], h["pg0"][sl], h["share"][sl], h["active"][sl] = R0, pg0, share, 1
+        h["ident"][sl], h["onplane"][sl], h["hlast"][sl] = np.arange(self.used, self.used + m), onplane, 0.0
+        self.used += m
+        self.load_host_state(h)
+
+    def host_state(self) -> dict[str, np.ndarray]:
+        return {name: getattr(self, name).numpy().copy() for name in STATE_FIELDS}
+
+    def load_host_state(self, h: dict[str, np.ndarray]) -> None:
+        for name in STATE_FIELDS:
+            arr = getattr(self, name)
+            arr.assign(np.ascontiguousarray(h[name], dtype=arr.numpy().dtype))
+
+    # ------------------------------------------------------------ operations
+    def prepare(self) -> None:
+        """Kernel widths, home cells, normalisers, sort keys; maxima / rate reductions."""
+        c, k = self.cfg, self.k
+        self.maxima.zero_()
+        self.rate.zero_()
+        wp.launch(k.prepare_nuclei, dim=self.capacity, device=self.device,
+                  inputs=[self.pos, self.R, self.Rd, self.active, self._lo, self._dx, self._n,
+                          float(c.kernel_width), int(c.max_stencil)],
+                  outputs=[self.sigma, self.home, self.znorm, self.keys, self.order, self.maxima, self.rate])
+
+    def sample(self, w, nmat: int) -> None:
+        """Sample the fluid primitives ``w`` (padded, gpucav.kernels.fluid layout) at every nucleus."""
+        self.prepare()
+        k, c = self.k, self.cfg
+        wp.launch(k.sample_fluid, dim=self.capacity, device=self.device,
+                  inputs=[w, self.field, self.pos, self.active, self.sigma, self.home, self.znorm, 2 * nmat + 3,
+                          2 * nmat, self._lo, self._dx, self._n, self._h, int(c.max_stencil)],
+                  outputs=[self.p_new, self.u_s, self.gp_s, self.om_s, self.a_s])
+        wp.launch(k.correct_pressure, dim=self.capacity, device=self.device,
+                  inputs=[self.p_new, self.R, self.Rd, self.Rdd, self.sigma, self.active, float(self.liquid.rho),
+                          int(c.self_correction and c.two_way)])
+        if not self.sampled:
+            wp.copy(self.p_old, self.p_new)
+            self.sampled = True
+
+    def step(self, t: float, dt: float) -> None:
+        """Advance every active nucleus from t to t + dt (sample first)."""
+        k, c = self.k, self.cfg
+        wp.launch(k.step_nuclei, dim=self.capacity, device=self.device,
+                  inputs=[self.pos, self.vel, self.R, self.Rd, self.Rdd, self.R0, self.pg0, self.active, self.hlast,
+                          self.p_old, self.p_new, self.u_s, self.gp_s, self.om_s, self.a_s, self.L, float(t),
+                          float(dt), float(c.rtol), float(c.atol_radius), float(c.atol_velocity), int(c.max_substeps)],
+                  outputs=[self.ext, self.counters, self.substeps])
+        wp.launch(k.confine_nuclei, dim=self.capacity, device=self.device,
+                  inputs=[self.pos, self.vel, self.R, self.active, self._lo, self._hi, self._sides, self.onplane],
+                  outputs=[self.counters])
+        wp.copy(self.p_old, self.p_new)
+
+    def deposit(self) -> None:
+        """field <- void fraction, its rate and the force density on the liquid (fixed-order gather)."""
+        k = self.k
+        self.prepare()
+        wp.launch(k.bubble_sources, dim=self.capacity, device=self.device,
+                  inputs=[self.R, self.Rd, self.vel, self.share, self.active, self.u_s, self.om_s, self.L],
+                  outputs=[self.vol, self.vrate, self.force])
+        wp.utils.radix_sort_pairs(self.keys, self.order, self.capacity)
+        self.start.zero_()
+        self.end.zero_()
+        wp.launch(k.cell_ranges, dim=self.capacity, device=self.device,
+                  inputs=[self.keys, self.capacity], outputs=[self.start, self.end])
+        reach = int(self.maxima.numpy()[0])
+        nx, ny, nz = self.grid.cells
+        wp.launch(k.deposit_gather, dim=(nz, ny, nx), device=self.device,
+                  inputs=[self.order, self.start, self.end, self.pos, self.sigma, self.home, self.znorm, self.vol,
+                          self.vrate, self.force, self._lo, self._dx, self._n, int(self.cfg.max_stencil), reach],
+                  outputs=[self.field])
+
+    def source(self, view, q, w, t: float, rhs) -> None:
+        """gpucav.contracts.SourceHook: the deposited field as sources of the fluid's stage."""
+        nx, ny, nz = self.grid.cells
+        wp.launch(self.k.add_mixture_sources, dim=(nz, ny, nx), device=self.device,
+                  inputs=[q, w, self.field, view.nmat, self._h, float(self.cfg.alpha_max)], outputs=[rhs])
+
+    def max_dt(self) -> float:
+        """dt <= max_volume_change R / (3 |dR/dt|) (from the last prepare)."""
+        r = float(self.rate.numpy()[0])
+        return self.cfg.max_volume_change / (3.0 * r) if r > 0 else math.inf
+
+    def take_counters(self) -> tuple[int, int]:
+        """(sub-step cap hits, removals) since the last call."""
+        cnt = self.counters.numpy().copy()
+        self.counters.zero_()
+        return int(cnt[0]), int(cnt[1])
+
+
+__all__ = ["NucleiSolver", "GridInfo", "LiquidProps"]

@@ -1,0 +1,40 @@
+"""Warp kernels of the Euler-Lagrange nuclei (installed as gpucav.kernels.nuclei).
+
+One Warp module per fluid float type (``kernels_for(real)``); the nuclei state is
+float64 whatever the fluid's type (adaptive sub-steps at rtol ~1e-6 need it), the
+fluid arrays ``w``/``q``/``rhs`` are ``real``.  Layouts: ``w``/``q`` as in
+gpucav.kernels.fluid (3D only here); the deposited ``field[v, k, j, i]`` (float64,
+interior cells) holds v = 0 void fraction alpha, 1 its rate d alpha/dt [1/s],
+2..4 the force density the bubbles put on the liquid [N/m^3].
+
+Kernel weights (the same for sampling and deposit): bubble b with centre x_b and
+width sigma_b = factor * max(dx_ref, R_b) covers the cells i_a in
+[home_a - S_a, home_a + S_a], S_a = min(ceil(3 sigma_b / dx_a), S_max), with
+weight prod_a g_a(i_a) / Z_a, g_a(i) = exp(-(x_a(i) - x_b,a)^2 / (2 sigma_b^2)) at
+the cell centre and Z_a = sum of g_a over the stencil, so the weights sum to 1
+exactly per bubble (up to round-off).  Stencil cells outside the interior fold back
+by one mirror reflection about the face they crossed (walls and symmetry planes;
+the image bubble's share lands inside), vector components normal to a mirror flip.
+"""
+from __future__ import annotations
+
+import functools
+from types import SimpleNamespace
+
+import warp as wp
+
+from . import dynamics, projection
+
+NFIELD = 5  # rows of the deposited field: alpha, d alpha/dt, force density (3)
+
+
+@functools.lru_cache(maxsize=None)
+def kernels_for(real) -> SimpleNamespace:
+    """The nuclei kernels for fluid arrays of one float type (wp.float32 or wp.float64)."""
+    ns = SimpleNamespace(real=real, module=f"gpucav_nuclei_{real.__name__}", NFIELD=NFIELD)
+    projection.build(real, ns)
+    dynamics.build(real, ns)
+    return ns
+
+
+__all__ = ["kernels_for", "NFIELD", "wp"]

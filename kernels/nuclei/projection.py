@@ -1,0 +1,232 @@
+"""Gaussian kernel weights, sampling of the fluid at the nuclei, deterministic deposit, fluid sources."""
+
+import warp as wp
+
+f64 = wp.float64
+
+
+def build(real, ns) -> None:
+    M = ns.module
+
+    @wp.func(module=M)
+    def fold(i: int, n: int):
+        """Mirror index i into [0, n): one reflection about the face it crossed, then clamp."""
+        r = i
+        if r < 0:
+            r = -1 - r
+        if r >= n:
+            r = 2 * n - 1 - r
+        return wp.clamp(r, 0, n - 1)
+
+    @wp.func(module=M)
+    def fold_sign(i: int, n: int):
+        """-1 if index i lies beyond a mirror (a vector component normal to it flips), else 1."""
+        s = 1.0
+        if i < 0 or i >= n:
+            s = -1.0
+        return f64(s)
+
+    @wp.func(module=M)
+    def gauss(i: int, lo: f64, dx: f64, x: f64, sig: f64):
+        d = lo + (f64(i) + f64(0.5)) * dx - x
+        return wp.exp(-d * d / (f64(2.0) * sig * sig))
+
+    @wp.func(module=M)
+    def half_width(sig: f64, dx: f64, smax: int):
+        return wp.min(int(wp.ceil(f64(3.0) * sig / dx)), smax)
+
+    @wp.kernel(module=M, enable_backward=False)
+    def prepare_nuclei(pos: wp.array(dtype=wp.vec3d), R: wp.array(dtype=f64), Rd: wp.array(dtype=f64),
+                       active: wp.array(dtype=wp.int32), lo: wp.vec3d, dx: wp.vec3d, n: wp.vec3i,
+                       factor: f64, smax: int,
+                       sigma: wp.array(dtype=f64), home: wp.array(dtype=wp.vec3i), znorm: wp.array(dtype=wp.vec3d),
+                       keys: wp.array(dtype=wp.int32), values: wp.array(dtype=wp.int32),
+                       maxima: wp.array(dtype=wp.int32), rate: wp.array(dtype=f64)):
+        """sigma_b = factor max(dx_ref, R_b); home cell; per-axis normalisers Z_a; sort key = home cell (or
+        the cell count when inactive, so inactive bubbles sort last); maxima[0] = largest stencil half-width
+        (int atomic max: order-independent); rate[0] = max |dR/dt| / R (float max: order-independent)."""
+        b = wp.tid()
+        ncell = n[0] * n[1] * n[2]
+        values[b] = b
+        if active[b] == 0:
+            keys[b] = ncell
+            return
+        x = pos[b]
+        dxr = wp.pow(dx[0] * dx[1] * dx[2], f64(1.0) / f64(3.0))
+        sig = factor * wp.max(dxr, R[b])
+        sigma[b] = sig
+        hc = wp.vec3i(0, 0, 0)
+        z = wp.vec3d(f64(0.0), f64(0.0), f64(0.0))
+        for a in range(3):
+            ia = wp.clamp(int(wp.floor((x[a] - lo[a]) / dx[a])), 0, n[a] - 1)
+            hc[a] = ia
+            s = half_width(sig, dx[a], smax)
+            wp.atomic_max(maxima, 0, s)
+            acc = f64(0.0)
+            for i in range(ia - s, ia + s + 1):
+                acc += gauss(i, lo[a], dx[a], x[a], sig)
+            z[a] = acc
+        home[b] = hc
+        znorm[b] = z
+        keys[b] = (hc[2] * n[1] + hc[1]) * n[0] + hc[0]
+        wp.atomic_max(rate, 0, wp.abs(Rd[b]) / R[b])
+
+    @wp.func(module=M)
+    def wval(w: wp.array4d(dtype=real), v: int, i: int, j: int, k: int, h: wp.vec3i):
+        return f64(w[v, k + h[2], j + h[1], i + h[0]])
+
+    @wp.kernel(module=M, enable_backward=False)
+    def sample_fluid(w: wp.array4d(dtype=real), field: wp.array4d(dtype=f64), pos: wp.array(dtype=wp.vec3d),
+                     active: wp.array(dtype=wp.int32), sigma: wp.array(dtype=f64), home: wp.array(dtype=wp.vec3i),
+                     znorm: wp.array(dtype=wp.vec3d), ip: int, iu: int, lo: wp.vec3d, dx: wp.vec3d, n: wp.vec3i,
+                     h: wp.vec3i, smax: int,
+                     p_s: wp.array(dtype=f64), u_s: wp.array(dtype=wp.vec3d), gp_s: wp.array(dtype=wp.vec3d),
+                     om_s: wp.array(dtype=wp.vec3d), a_s: wp.array(dtype=f64)):
+        """Kernel-weighted averages over the bubble's stencil (folded at the faces): p, u, grad p (central
+        differences), vorticity, void fraction.  Normal components flip across a mirror; vorticity is a
+        pseudovector, so its component d flips with the mirrors of the other two axes."""
+        b = wp.tid()
+        if active[b] == 0:
+            return
+        x = pos[b]
+        sig = sigma[b]
+        hc = home[b]
+        z = znorm[b]
+        sx = half_width(sig, dx[0], smax)
+        sy = half_width(sig, dx[1], smax)
+        sz = half_width(sig, dx[2], smax)
+        p = f64(0.0)
+        al = f64(0.0)
+        u = wp.vec3d(f64(0.0), f64(0.0), f64(0.0))
+        gp = wp.vec3d(f64(0.0), f64(0.0), f64(0.0))
+        om = wp.vec3d(f64(0.0), f64(0.0), f64(0.0))
+        for kk in range(hc[2] - sz, hc[2] + sz + 1):
+            ez = gauss(kk, lo[2], dx[2], x[2], sig) / z[2]
+            k = fold(kk, n[2])
+            s2 = fold_sign(kk, n[2])
+            for jj in range(hc[1] - sy, hc[1] + sy + 1):
+                ey = gauss(jj, lo[1], dx[1], x[1], sig) / z[1]
+                j = fold(jj, n[1])
+                s1 = fold_sign(jj, n[1])
+                for ii in range(hc[0] - sx, hc[0] + sx + 1):
+                    e = gauss(ii, lo[0], dx[0], x[0], sig) / z[0] * ey * ez
+                    i = fold(ii, n[0])
+                    s0 = fold_sign(ii, n[0])
+                    p += e * wval(w, ip, i, j, k, h)
+                    al += e * field[0, k, j, i]
+                    sg = wp.vec3d(s0, s1, s2)
+                    for d in range(3):
+                        u[d] = u[d] + e * sg[d] * wval(w, iu + d, i, j, k, h)
+                    gp[0] = gp[0] + e * s0 * (wval(w, ip, i + 1, j, k, h) - wval(w, ip, i - 1, j, k, h)) / (f64(2.0) * dx[0])
+                    gp[1] = gp[1] + e * s1 * (wval(w, ip, i, j + 1, k, h) - wval(w, ip, i, j - 1, k, h)) / (f64(2.0) * dx[1])
+                    gp[2] = gp[2] + e * s2 * (wval(w, ip, i, j, k + 1, h) - wval(w, ip, i, j, k - 1, h)) / (f64(2.0) * dx[2])
+                    # vorticity (dw/dy - dv/dz, du/dz - dw/dx, dv/dx - du/dy)
+                    dwdy = (wval(w, iu + 2, i, j + 1, k, h) - wval(w, iu + 2, i, j - 1, k, h)) / (f64(2.0) * dx[1])
+                    dvdz = (wval(w, iu + 1, i, j, k + 1, h) - wval(w, iu + 1, i, j, k - 1, h)) / (f64(2.0) * dx[2])
+                    dudz = (wval(w, iu, i, j, k + 1, h) - wval(w, iu, i, j, k - 1, h)) / (f64(2.0) * dx[2])
+                    dwdx = (wval(w, iu + 2, i + 1, j, k, h) - wval(w, iu + 2, i - 1, j, k, h)) / (f64(2.0) * dx[0])
+                    dvdx = (wval(w, iu + 1, i + 1, j, k, h) - wval(w, iu + 1, i - 1, j, k, h)) / (f64(2.0) * dx[0])
+                    dudy = (wval(w, iu, i, j + 1, k, h) - wval(w, iu, i, j - 1, k, h)) / (f64(2.0) * dx[1])
+                    om[0] = om[0] + e * s1 * s2 * (dwdy - dvdz)
+                    om[1] = om[1] + e * s0 * s2 * (dudz - dwdx)
+                    om[2] = om[2] + e * s0 * s1 * (dvdx - dudy)
+        p_s[b] = p
+        u_s[b] = u
+        gp_s[b] = gp
+        om_s[b] = om
+        a_s[b] = al
+
+    @wp.kernel(module=M, enable_backward=False)
+    def cell_ranges(keys: wp.array(dtype=wp.int32), count: int, start: wp.array(dtype=wp.int32),
+                    end: wp.array(dtype=wp.int32)):
+        """start[c]/end[c]: the slice of the sorted keys that holds cell c (cells must be preset to 0/0)."""
+        t = wp.tid()
+        c = keys[t]
+        if t == 0 or keys[t - 1] != c:
+            start[c] = t
+        if t == count - 1 or keys[t + 1] != c:
+            end[c] = t + 1
+
+    @wp.func(module=M)
+    def axis_share(c: int, hb: int, s: int, n: int, lo: f64, dx: f64, x: f64, sig: f64):
+        """Sum of g over the stencil indices of one axis that fold onto cell c (c itself and its mirrors)."""
+        acc = f64(0.0)
+        if c >= hb - s and c <= hb + s:
+            acc += gauss(c, lo, dx, x, sig)
+        m = -1 - c
+        if m >= hb - s and m <= hb + s:
+            acc += gauss(m, lo, dx, x, sig)
+        m = 2 * n - 1 - c
+        if m >= hb - s and m <= hb + s:
+            acc += gauss(m, lo, dx, x, sig)
+        return acc
+
+    @wp.kernel(module=M, enable_backward=False)
+    def deposit_gather(order: wp.array(dtype=wp.int32), start: wp.array(dtype=wp.int32),
+                       end: wp.array(dtype=wp.int32), pos: wp.array(dtype=wp.vec3d), sigma: wp.array(dtype=f64),
+                       home: wp.array(dtype=wp.vec3i), znorm: wp.array(dtype=wp.vec3d),
+                       vol: wp.array(dtype=f64), vrate: wp.array(dtype=f64), force: wp.array(dtype=wp.vec3d),
+                       lo: wp.vec3d, dx: wp.vec3d, n: wp.vec3i, smax: int, reach: int,
+                       field: wp.array4d(dtype=f64)):
+        """field at cell c = sum over the bubbles homed within +-reach cells of c, in (cell, sorted index)
+        order, of (V, dV/dt, F) times the bubble's folded weight at c, over the cell volume.  A fixed-order
+        gather: no atomics, the result does not depend on thread scheduling."""
+        k, j, i = wp.tid()
+        cvol = dx[0] * dx[1] * dx[2]
+        a = f64(0.0)
+        ar = f64(0.0)
+        fo = wp.vec3d(f64(0.0), f64(0.0), f64(0.0))
+        for kk in range(wp.max(k - reach, 0), wp.min(k + reach, n[2] - 1) + 1):
+            for jj in range(wp.max(j - reach, 0), wp.min(j + reach, n[1] - 1) + 1):
+                for ii in range(wp.max(i - reach, 0), wp.min(i + reach, n[0] - 1) + 1):
+                    c = (kk * n[1] + jj) * n[0] + ii
+                    for t in range(start[c], end[c]):
+                        b = order[t]
+                        x = pos[b]
+                        sig = sigma[b]
+                        hb = home[b]
+                        z = znorm[b]
+                        gx = axis_share(i, hb[0], half_width(sig, dx[0], smax), n[0], lo[0], dx[0], x[0], sig)
+                        if gx > f64(0.0):
+                            gy = axis_share(j, hb[1], half_width(sig, dx[1], smax), n[1], lo[1], dx[1], x[1], sig)
+                            gz = axis_share(k, hb[2], half_width(sig, dx[2], smax), n[2], lo[2], dx[2], x[2], sig)
+                            e = gx * gy * gz / (z[0] * z[1] * z[2]) / cvol
+                            a += e * vol[b]
+                            ar += e * vrate[b]
+                            fo = fo + e * force[b]
+        field[0, k, j, i] = a
+        field[1, k, j, i] = ar
+        field[2, k, j, i] = fo[0]
+        field[3, k, j, i] = fo[1]
+        field[4, k, j, i] = fo[2]
+
+    @wp.kernel(module=M, enable_backward=False)
+    def add_mixture_sources(q: wp.array4d(dtype=real), w: wp.array4d(dtype=real), field: wp.array4d(dtype=f64),
+                            nmat: int, h: wp.vec3i, alpha_max: f64, rhs: wp.array4d(dtype=real)):
+        """Two-way sources (source form of the volume-averaged liquid equations, see gpucav/nuclei/coupling.py):
+        theta = (d alpha/dt) / (1 - alpha) compresses every liquid material (partial densities, energies with
+        their p dV work, momentum, total energy); the force density F the bubbles put on the liquid enters the
+        momentum and its power F.u the total energy.  Volume fractions of the fluid's materials are left alone."""
+        k, j, i = wp.tid()
+        kp = k + h[2]
+        jp = j + h[1]
+        ip_ = i + h[0]
+        al = wp.min(field[0, k, j, i], alpha_max)
+        th = field[1, k, j, i] / (f64(1.0) - al)
+        p = f64(w[2 * nmat + 3, kp, jp, ip_])
+        for m in range(nmat):
+            rhs[nmat + m, kp, jp, ip_] = rhs[nmat + m, kp, jp, ip_] + real(th * f64(q[nmat + m, kp, jp, ip_]))
+            rhs[2 * nmat + m, kp, jp, ip_] = rhs[2 * nmat + m, kp, jp, ip_] + real(
+                th * (f64(q[2 * nmat + m, kp, jp, ip_]) + f64(q[m, kp, jp, ip_]) * p))
+        pw = f64(0.0)
+        for d in range(3):
+            fd = field[2 + d, k, j, i]
+            rhs[3 * nmat + d, kp, jp, ip_] = rhs[3 * nmat + d, kp, jp, ip_] + real(
+                th * f64(q[3 * nmat + d, kp, jp, ip_]) + fd)
+            pw += fd * f64(w[2 * nmat + d, kp, jp, ip_])
+        rhs[3 * nmat + 3, kp, jp, ip_] = rhs[3 * nmat + 3, kp, jp, ip_] + real(
+            th * (f64(q[3 * nmat + 3, kp, jp, ip_]) + p) + pw)
+
+    for name, obj in list(locals().items()):
+        if name not in ("real", "ns", "M"):
+            setattr(ns, name, obj)
