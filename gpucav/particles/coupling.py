@@ -1,0 +1,134 @@
+"""Two-way link between rigid bodies and the compressible fluid, through contracts.FluidView / SourceHook.
+
+Body -> fluid: direct forcing by Brinkman volume penalisation (Angot, Bruneau & Fabrie 1999), a source in
+the fluid's right-hand side every Runge-Kutta stage (kernels/particles: add_body_forcing),
+f = -chi rho (u - u_b) / eta on the momentum and f . u on the energy, chi the solid fraction of the cell
+from the body's signed distance.  The fluid kernels are untouched and every material stays in the cell, so
+a cell holding gas, liquid and solid together (the bubble a few um from the cube) needs no special case:
+the solid fraction only drives that cell's shared velocity toward the body's.  Stability: the source
+is stiff with rate 1/eta; SSP-RK2/RK3 are stable for dt / eta <= 2 (2.51), and the module caps the coupled
+step at eta (dt / eta <= 1, no overshoot), eta defaulting to the fluid's first CFL step.  With no body
+the hook is not installed (``fluid.source`` stays None) and the fluid's path is unchanged.
+
+Fluid -> body: the wetted-surface traction (pressure and, with a viscous fluid, viscous stress) sampled
+by kernels/particles: sample_probes at probe points outside the smeared surface, integrated on the host
+(gpucav/particles/surface.py).  This file knows no Case.
+"""
+from __future__ import annotations
+
+import numpy as np
+import warp as wp
+
+from ..contracts import FluidView
+from ..kernels.particles import BODY_COLUMNS, kernels_for
+from .rigid import RigidBodies
+from .surface import Surface, integrate, probe_plan
+
+
+class FluidCoupling:
+    """Forces on the bodies from a FluidView and the bodies' forcing of it (installed as its source hook)."""
+
+    def __init__(self, fluid: FluidView, surfaces: list[Surface], shapes: list[str], *, geometry: str,
+                 penalty_time: float, probe_offset: float = 1.0, viscosities=None, viscous: bool = False,
+                 wall_axis: int = 1, wall_position: float | None = 0.0):
+        self.fluid = fluid
+        self.surfaces = surfaces
+        self.shapes = shapes
+        self.geometry = geometry
+        self.eta = float(penalty_time)
+        self.k = kernels_for(fluid.real)
+        g = fluid.grid
+        self.dim = g.dim
+        dev, real = fluid.device, fluid.real
+        self.np_real = np.float64 if real == wp.float64 else np.float32
+        self.centres_np = [0.5 * (g.padded_faces[a][1:] + g.padded_faces[a][:-1]) for a in range(3)]
+        self.centres = [wp.array(c.astype(self.np_real), dtype=real, device=dev) for c in self.centres_np]
+        visc = np.zeros(fluid.nmat) if viscosities is None else np.asarray(viscosities, dtype=float)
+        self.visc = wp.array(visc.astype(self.np_real), dtype=real, device=dev)
+        self.viscous = bool(viscous) and bool(np.any(visc > 0))
+        self.wall_axis, self.wall = wall_axis, wall_position
+        fa = g.faces[wall_axis]
+        self.h_wall = float(fa[1] - fa[0])
+        self.offset = probe_offset
+        self.table = wp.zeros((len(surfaces), BODY_COLUMNS), dtype=real, device=dev)
+        self.previous = fluid.source
+
+    # ------------------------------------------------------------------ body -> fluid
+    def install(self) -> None:
+        self.fluid.source = self.source
+
+    def source(self, fluid, q, w, t, rhs) -> None:
+        """contracts.SourceHook: add the bodies' Brinkman forcing (and any hook installed before)."""
+        if self.previous is not None:
+            self.previous(fluid, q, w, t, rhs)
+        g = fluid.grid
+        wp.launch(self.k.add_body_forcing, dim=g.interior_shape, device=fluid.device,
+                  inputs=[w, fluid.nmat, fluid.dim, *self.centres, *g.halos, self.table, len(self.surfaces),
+                          fluid.real(1.0 / self.eta)],
+                  outputs=[rhs])
+
+    def update_bodies(self, rb: RigidBodies) -> None:
+        """Copy the bodies' pose and velocity into the device table the forcing kernel reads."""
+        R = rb.rotation()
+        w = rb.omega()
+        tab = np.zeros((rb.n, BODY_COLUMNS))
+        for b in range(rb.n):
+            tab[b, 0:3], tab[b, 3:6], tab[b, 6:9] = rb.x[b], rb.v[b], w[b]
+            tab[b, 9:18] = R[b].reshape(-1)
+            s = self.surfaces[b]
+            if self.shapes[b] == "cube":
+                tab[b, 18], tab[b, 19:22] = 0.0, s.half
+            else:
+                tab[b, 18], tab[b, 19:22] = 1.0, s.half
+            if self.geometry == "2d_planar":
+                tab[b, 21] = 1e30
+                tab[b, 2] = 0.0
+        self.table.assign(tab.astype(self.np_real))
+
+    # ------------------------------------------------------------------ fluid -> body
+    def cell_size(self, X: np.ndarray) -> float:
+        """Largest grid spacing at the point X [m]."""
+        h = 0.0
+        for a in range(self.dim):
+            f = self.fluid.grid.faces[a]
+            i = int(np.clip(np.searchsorted(f, X[a]) - 1, 0, len(f) - 2))
+            h = max(h, float(f[i + 1] - f[i]))
+        return h
+
+    def sample(self, points: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(p (K,), mu (K,), grad u (K, 3, 3)) of the fluid at points (K, 3) [Pa, Pa s, 1/s]."""
+        fl = self.fluid
+        dev, real = fl.device, fl.real
+        K = len(points)
+        pts = wp.array(points.astype(self.np_real), dtype=real, device=dev)
+        p = wp.zeros(K, dtype=real, device=dev)
+        mu = wp.zeros(K, dtype=real, device=dev)
+        grad = wp.zeros((K, 9), dtype=real, device=dev)
+        n0, n1, n2 = (len(c) for c in self.centres_np)
+        wp.launch(self.k.sample_probes, dim=K, device=dev,
+                  inputs=[fl.w, self.visc, fl.nmat, fl.dim, *self.centres, n0, n1, n2, pts],
+                  outputs=[p, mu, grad])
+        return (p.numpy().astype(float), mu.numpy().astype(float), grad.numpy().astype(float).reshape(K, 3, 3))
+
+    def forces(self, rb: RigidBodies) -> tuple[np.ndarray, np.ndarray]:
+        """Hydrodynamic force and moment about G of every body (n, 3) each, from the current fluid state."""
+        R = rb.rotation()
+        plans = []
+        for b, s in enumerate(self.surfaces):
+            d = self.offset * self.cell_size(rb.x[b])
+            plans.append(probe_plan(s, rb.x[b], R[b], d, geometry=self.geometry, wall_axis=self.wall_axis,
+                                    wall=self.wall, h_wall=self.h_wall))
+        sizes = [len(pl.probes) for pl in plans]
+        p, mu, grad = self.sample(np.concatenate([pl.probes for pl in plans]))
+        F = np.zeros((rb.n, 3))
+        M = np.zeros((rb.n, 3))
+        start = 0
+        for b, pl in enumerate(plans):
+            sl = slice(start, start + sizes[b])
+            start += sizes[b]
+            F[b], M[b] = integrate(pl, self.surfaces[b], rb.x[b], p[sl], mu[sl] if self.viscous else None,
+                                   grad[sl] if self.viscous else None, geometry=self.geometry)
+        return F, M
+
+
+__all__ = ["FluidCoupling"]
