@@ -50,6 +50,7 @@ class FluidCoupling:
         fa = g.faces[wall_axis]
         self.h_wall = float(fa[1] - fa[0])
         self.offset = probe_offset
+        self.inset = 0.5  # chi ramps from 0 at the surface to 1 one cell inside (1.454 vs 1.5 rho V a; 0: 1.61)
         self.table = wp.zeros((len(surfaces), BODY_COLUMNS), dtype=real, device=dev)
         self.previous = fluid.source
 
@@ -64,7 +65,7 @@ class FluidCoupling:
         g = fluid.grid
         wp.launch(self.k.add_body_forcing, dim=g.interior_shape, device=fluid.device,
                   inputs=[w, fluid.nmat, fluid.dim, *self.centres, *g.halos, self.table, len(self.surfaces),
-                          fluid.real(1.0 / self.eta)],
+                          fluid.real(1.0 / self.eta), fluid.real(self.inset)],
                   outputs=[rhs])
 
     def update_bodies(self, rb: RigidBodies) -> None:

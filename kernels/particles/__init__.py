@@ -132,7 +132,7 @@ def kernels_for(real) -> SimpleNamespace:
 
     @wp.kernel(module=ns.module, enable_backward=False)
     def add_body_forcing(w: Arr4, nmat: int, dim: int, c0: Vec, c1: Vec, c2: Vec, h0: int, h1: int, h2: int,
-                         bodies: Arr2, nbody: int, inv_eta: real, rhs: Arr4):
+                         bodies: Arr2, nbody: int, inv_eta: real, inset: real, rhs: Arr4):
         k, j, i = wp.tid()
         k = k + h2
         j = j + h1
@@ -168,7 +168,7 @@ def kernels_for(real) -> SimpleNamespace:
                 if bodies[b, 21] < real(1e29):
                     rr = rr + pb[2] * pb[2]
                 d = wp.sqrt(rr) - bodies[b, 19]
-            cb = wp.clamp(real(0.5) - d / h, real(0.0), real(1.0))
+            cb = wp.clamp(real(0.5) - d / h - inset, real(0.0), real(1.0))
             if cb > chi:
                 chi = cb
                 om = vec3r(bodies[b, 6], bodies[b, 7], bodies[b, 8])

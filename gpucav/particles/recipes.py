@@ -1,0 +1,52 @@
+"""Case recipe shared by the bubble-particle cases (cases/fig21_*, fig23_*, fig26_*): paper sections 4.2-4.4.
+
+The bubble of Fig. 18 (R0 = 10 um air at 1 MPa in Tillotson water at 0.1 MPa) centred ``standoff`` above
+the rigid wall z = 0, a cube of edge 13 um (density 2500 kg/m^3) on the wall at horizontal spacing ``d``
+from the bubble's initial surface to the cube's near face, on the +x side (particle_dx > 0: pushed away).
+3D half domain (symmetry plane y = 0), far-field sides, uniform cells of ``cell`` metres.  Default
+cell 2.5 um (5 cells across the cube) is the coarse CPU version; the GPU version uses cell = 0.8 um (16
+cells across the cube, the issue's minimum).
+"""
+from __future__ import annotations
+
+import math
+
+from ..config import Case, DriveKind, DrivingPressure, LiquidConfig, OutputConfig, TimeConfig
+from ..fluid.options import (AxisConfig, Boundary, BoundaryConfig, Ellipsoid, FluidConfig, Geometry, InitialConfig,
+                             MaterialConfig, ProbeConfig, RegionState)
+from ..materials import Eos
+from .options import BodyConfig, ParticlesConfig, Shape
+
+R0 = 10e-6
+P_GAS = 1.0e6
+RHO_GAS = 11.89  # air at 1 MPa, 293 K
+P_LIQUID = 1.0e5
+EDGE = 13e-6
+
+
+def bubble_particle_case(name: str, description: str, *, d: float, standoff: float = 25e-6, cell: float = 2.5e-6,
+                         t_end: float = 12e-6) -> Case:
+    xc = R0 + d + 0.5 * EDGE
+    x_lo, x_hi = -40e-6, xc + 0.5 * EDGE + 30e-6
+    y_hi, z_hi = 40e-6, standoff + 35e-6
+    n = lambda lo, hi: max(4, int(math.ceil((hi - lo) / cell)))  # noqa: E731
+    water = MaterialConfig(name="water")
+    air = MaterialConfig(name="air", eos=Eos.IDEAL_GAS, gamma=1.4)
+    fluid = FluidConfig(
+        geometry=Geometry.THREE_D, materials=(water, air), thinc=True,
+        axes=(AxisConfig(x_lo, x_hi, n(x_lo, x_hi)), AxisConfig(0.0, y_hi, n(0.0, y_hi)),
+              AxisConfig(0.0, z_hi, n(0.0, z_hi))),
+        boundaries=BoundaryConfig(x_lo=Boundary.FAR_FIELD, x_hi=Boundary.FAR_FIELD, y_lo=Boundary.SYMMETRY,
+                                  y_hi=Boundary.FAR_FIELD, z_lo=Boundary.WALL, z_hi=Boundary.FAR_FIELD),
+        initial=InitialConfig(background=RegionState(0, P_LIQUID),
+                              bubbles=(Ellipsoid((0.0, 0.0, standoff), (R0, R0, R0), RegionState(1, P_GAS, RHO_GAS)),)),
+        probes=ProbeConfig(wall_side="z_lo"))
+    particles = ParticlesConfig(bodies=(BodyConfig(shape=Shape.CUBE, size=EDGE, density=2500.0,
+                                                   position=(xc, 0.0, 0.5 * EDGE)),))
+    return Case(name=name, description=description, time=TimeConfig(t_end=t_end, cfl=0.4),
+                output=OutputConfig(samples=240, checkpoints=1, vtk_frames=0),
+                liquid=LiquidConfig(density=1000.0, sound_speed=1483.0, viscosity=0.0, surface_tension=0.0),
+                driving=DrivingPressure(kind=DriveKind.CONSTANT, p0=P_LIQUID), fluid=fluid, particles=particles)
+
+
+__all__ = ["bubble_particle_case", "R0", "EDGE"]
