@@ -23,9 +23,13 @@ from .coating.options import CoatingConfig
 from .coating.options import check_case as check_coating
 from .bem.options import BemConfig
 from .bem.options import check_case as check_bem
+from .particles.options import ParticlesConfig
+from .particles.options import check_case as check_particles
+from .nuclei.options import NucleiConfig
+from .nuclei.options import check_case as check_nuclei
 
 #: each module's cross-section checks (in its options.py), run by Case.validate once every section is valid
-CROSS_SECTION_CHECKS = (check_fluid, check_bem, check_coating)
+CROSS_SECTION_CHECKS = (check_fluid, check_bem, check_coating, check_nuclei, check_particles)
 
 
 class Precision(str, enum.Enum):
@@ -107,6 +111,8 @@ class Case:
     fluid: FluidConfig | None = None
     bem: BemConfig | None = None
     coating: CoatingConfig | None = None
+    particles: ParticlesConfig | None = None
+    nuclei: NucleiConfig | None = None
 
     @classmethod
     def from_dict(cls, data: dict) -> "Case":
@@ -118,8 +124,8 @@ class Case:
     def validate(self) -> list[str]:
         """Every problem, each as 'section.field: message'."""
         p = validate_tree(self)
-        if not any((self.bubble, self.fluid, self.bem, self.coating)):
-            p.append("case: no module is switched on (set bubble, fluid, bem or coating)")
+        if not any((self.bubble, self.fluid, self.bem, self.coating, self.particles)):
+            p.append("case: no module is switched on (set bubble, fluid, bem, coating or particles)")
         if not p:  # cross-section checks assume each section is valid on its own
             for check in CROSS_SECTION_CHECKS:
                 p += check(self)

@@ -25,6 +25,8 @@ from .coating.adapter import make_module as make_coating
 from .config import Case
 from .contracts import BlowUp, Module
 from .fluid.adapter import make_module as make_fluid
+from .particles.adapter import make_module as make_particles
+from .nuclei.adapter import make_module as make_nuclei
 
 log = logging.getLogger(__name__)
 
@@ -213,10 +215,13 @@ class Simulation:
 def build_simulation(case: Case, device: Any) -> Simulation:
     """Create the adapters for every module the case switches on."""
     modules: list[Module] = []
-    fluid = coating = bem = None
+    fluid = coating = bem = nuclei = None
     if case.fluid is not None:
         fluid = make_fluid(case, device)
         modules.append(fluid)
+    if case.nuclei is not None:
+        nuclei = make_nuclei(case, device)
+        modules.append(nuclei)
     if case.bem is not None:
         bem = make_bem(case, device)
         modules.append(bem)
@@ -225,5 +230,12 @@ def build_simulation(case: Case, device: Any) -> Simulation:
         modules.append(coating)
     if case.bubble is not None:
         modules.append(make_bubble(case, device))
+    particles = None
+    if case.particles is not None:
+        particles = make_particles(case, device)
+        if fluid is not None:
+            particles.couple(fluid.solver)  # installs its source hook
+        modules.append(particles)
     handoff = bool(fluid is not None and bem is not None and getattr(case.bem, "handoff_to_fluid", False))
-    return Simulation(case=case, modules=modules, fluid=fluid, coating=coating, bem=bem, handoff=handoff)
+    return Simulation(case=case, modules=modules, fluid=fluid, nuclei=nuclei, particles=particles, coating=coating, bem=bem,
+                      handoff=handoff)

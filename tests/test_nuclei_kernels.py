@@ -43,11 +43,11 @@ def test_rise_velocity_matches_eq17_terminal_velocity():
         return 0.75 * cd / R * u * u - 2 * gr
 
     u_t = brentq(balance, 1e-6, 1.0, xtol=1e-14)
-    u_stokes = 2 * rho * gr * R**2 / (9 * mu)  # the Hadamard-less Stokes rise of a no-slip sphere is 2/9 g R^2/nu
+    u_stokes = 2 * rho * gr * R**2 / (9 * mu)  # creeping flow with C_D = 24/Re
     v = s.vel.numpy()[0]
     assert abs(v[2] - u_t) / u_t < 0.02, (v, u_t)
     assert abs(v[0]) + abs(v[1]) < 1e-12
-    assert 0.6 < u_t / (2 * u_stokes / 2) < 0.8  # Re_b ~ 3: eq. 17 sits at ~0.71 of the creeping-flow speed
+    assert 0.6 < u_t / u_stokes < 0.8  # Re_b ~ 3: eq. 17 sits at ~0.71 of the creeping-flow speed
     assert abs(s.R.numpy()[0] - R) / R < 1e-3  # in equilibrium at the sampled pressure: R stays put
 
 
@@ -90,9 +90,6 @@ def test_sampling_inverts_deposit_weights_on_uniform_field():
     # the velocity of still water is zero.
     s, g, R0 = _solver(count=20, n=8)
     s.sample(_still_water(8, p=2.5e5), 1)
-    p = s.p_new.numpy()[:20]
-    # self-correction uses R'' = 0 and R' from the test (2 R R'^2 rho / (sigma sqrt pi)): undo it exactly
-    R, Rd, sig = s.R.numpy()[:20], s.Rd.numpy()[:20], s.sigma.numpy()[:20]
-    p_raw = p + 1000.0 * 2 * R * Rd**2 / (sig * np.sqrt(np.pi))
-    assert np.max(np.abs(p_raw - 2.5e5)) < 1e-13 * 2.5e5 * 10
+    p = s.p_new.numpy()[:20]  # sample(dt = 0): the lagged self-correction has not started, p_enc = the average
+    assert np.max(np.abs(p - 2.5e5)) < 1e-12 * 2.5e5
     assert np.abs(s.u_s.numpy()[:20]).max() == 0.0

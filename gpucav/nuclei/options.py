@@ -99,6 +99,7 @@ class NucleiConfig:
     include_viscosity: bool = True
     two_way: bool = True  # deposit the void fraction, its rate and the drag reaction into the fluid
     self_correction: bool = True  # remove the bubble's own deposited near field from p_enc (Maeda & Colonius 2018)
+    correction_lag: float = 1.0  # the self-correction relaxes to its incompressible value over lag * sigma / c (0: at once) [-]
     kernel_width: float = 1.0  # sigma = kernel_width * max(dx_ref, R), dx_ref = (dx dy dz)^(1/3) [-]
     max_stencil: int = 6  # cap on the stencil half-width ceil(3 sigma / dx) [cells]
     move: bool = True  # integrate the motion (eq. 16); False pins the nuclei
@@ -110,6 +111,7 @@ class NucleiConfig:
     max_substeps: int = 20000  # sub-step tries per bubble per flow step; past it: 8 forced steps, counted [-]
     max_volume_change: float = 0.05  # limits the flow step: dt <= this * R / (3 |dR/dt|) (two-way) [-]
     alpha_max: float = 0.5  # void fraction used in the sources is clipped here [-]
+    reference_ode: bool = False  # summary: compare nucleus 0 with the gpucav.bubble Keller-Herring ODE at p = driving
 
     def problems(self) -> list[str]:
         p = in_range(self.polytropic_k, "polytropic_k", 1.0, 5.0 / 3.0)

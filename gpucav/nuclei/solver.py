@@ -27,7 +27,7 @@ from .options import NucleiConfig
 
 SIDE_CODES = {"wall": 1, "symmetry": 2}
 STATE_FIELDS = ("pos", "vel", "R", "Rd", "Rdd", "R0", "pg0", "share", "active", "ident", "onplane", "hlast",
-                "p_old", "ext")
+                "p_old", "ext", "pself")
 
 
 @dataclass
@@ -75,7 +75,7 @@ class NucleiSolver:
         self.pos, self.vel = z(v3), z(v3)
         self.R, self.Rd, self.Rdd, self.R0, self.pg0, self.share = z(), z(), z(), z(), z(), z()
         self.active, self.ident, self.onplane = z(wp.int32), z(wp.int32), z(wp.int32)
-        self.hlast, self.p_old, self.p_new = z(), z(), z()
+        self.hlast, self.p_old, self.p_new, self.pself = z(), z(), z(), z()
         self.ext = wp.array(np.tile([0, 0, 0, 0, 0, 0, 1e30], (n, 1)).astype(np.float64), dtype=f64, device=dev)
         self.u_s, self.gp_s, self.om_s, self.a_s = z(v3), z(v3), z(v3), z()
         self.sigma, self.home, self.znorm = z(), z(wp.vec3i), z(v3)
@@ -151,8 +151,9 @@ class NucleiSolver:
                           float(c.kernel_width), int(c.max_stencil)],
                   outputs=[self.sigma, self.home, self.znorm, self.keys, self.order, self.maxima, self.rate])
 
-    def sample(self, w, nmat: int) -> None:
-        """Sample the fluid primitives ``w`` (padded, gpucav.kernels.fluid layout) at every nucleus."""
+    def sample(self, w, nmat: int, dt: float = 0.0) -> None:
+        """Sample the fluid primitives ``w`` (padded, gpucav.kernels.fluid layout) at every nucleus; ``dt`` is the
+        flow step that led to them (the self-correction relaxes over it)."""
         self.prepare()
         k, c = self.k, self.cfg
         wp.launch(k.sample_fluid, dim=self.capacity, device=self.device,
@@ -161,7 +162,8 @@ class NucleiSolver:
                   outputs=[self.p_new, self.u_s, self.gp_s, self.om_s, self.a_s])
         wp.launch(k.correct_pressure, dim=self.capacity, device=self.device,
                   inputs=[self.p_new, self.R, self.Rd, self.Rdd, self.sigma, self.active, float(self.liquid.rho),
-                          int(c.self_correction and c.two_way)])
+                          float(self.liquid.c), float(dt), float(c.correction_lag), int(c.self_correction and c.two_way)],
+                  outputs=[self.pself])
         if not self.sampled:
             wp.copy(self.p_old, self.p_new)
             self.sampled = True
@@ -171,7 +173,7 @@ class NucleiSolver:
         k, c = self.k, self.cfg
         wp.launch(k.step_nuclei, dim=self.capacity, device=self.device,
                   inputs=[self.pos, self.vel, self.R, self.Rd, self.Rdd, self.R0, self.pg0, self.active, self.hlast,
-                          self.p_old, self.p_new, self.u_s, self.gp_s, self.om_s, self.a_s, self.L, float(t),
+                          self.p_old, self.p_new, self.u_s, self.gp_s, self.om_s, self.a_s, self.sigma, self.L, float(t),
                           float(dt), float(c.rtol), float(c.atol_radius), float(c.atol_velocity), int(c.max_substeps)],
                   outputs=[self.ext, self.counters, self.substeps])
         wp.launch(k.confine_nuclei, dim=self.capacity, device=self.device,

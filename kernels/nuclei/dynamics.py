@@ -110,7 +110,7 @@ def build(real, ns) -> None:
                     pg0: wp.array(dtype=f64), active: wp.array(dtype=wp.int32), hlast: wp.array(dtype=f64),
                     p_old: wp.array(dtype=f64), p_new: wp.array(dtype=f64), u_s: wp.array(dtype=wp.vec3d),
                     gp_s: wp.array(dtype=wp.vec3d), om_s: wp.array(dtype=wp.vec3d), a_s: wp.array(dtype=f64),
-                    L: Liquid, t0: f64, dt: f64, rtol: f64, atol_r: f64, atol_v: f64, cap: int,
+                    sigma: wp.array(dtype=f64), L: Liquid, t0: f64, dt: f64, rtol: f64, atol_r: f64, atol_v: f64, cap: int,
                     ext: wp.array2d(dtype=f64), counters: wp.array(dtype=wp.int32), substeps: wp.array(dtype=wp.int32)):
         """Dormand-Prince 5(4) from t0 to t0 + dt, error norm max over components of |err| / (atol + rtol |y|)
         (R, dR/dt with atol_r and atol_r/h... see NucleiSolver); after ``cap`` tries the rest of the interval
@@ -126,7 +126,11 @@ def build(real, ns) -> None:
         loc.gp = gp_s[b]
         loc.om = om_s[b]
         # mixture sound speed (Wood): 1/(rho_m c_m^2) = (1 - a)/(rho c^2) + a/(k p), rho_m = (1 - a) rho
-        al = wp.clamp(a_s[b], f64(0.0), f64(0.5))
+        # the bubble's own void, sampled back with its own Gaussian, V / (8 pi^1.5 sigma^3), is not its medium
+        r = R[b]
+        sg = sigma[b]
+        own = r * r * r / (f64(6.0) * wp.sqrt(f64(3.141592653589793)) * sg * sg * sg)
+        al = wp.clamp(a_s[b] - own, f64(0.0), f64(0.5))
         pm = wp.max(p_new[b], f64(1.0))
         inv = (f64(1.0) - al) / (L.rho * L.c * L.c) + al / (L.k * pm)
         loc.c = f64(1.0) / wp.sqrt((f64(1.0) - al) * L.rho * inv)
@@ -289,7 +293,7 @@ def build(real, ns) -> None:
     @wp.kernel(module=M, enable_backward=False)
     def correct_pressure(p_s: wp.array(dtype=f64), R: wp.array(dtype=f64), Rd: wp.array(dtype=f64),
                          Rdd: wp.array(dtype=f64), sigma: wp.array(dtype=f64), active: wp.array(dtype=wp.int32),
-                         rho: f64, on: int):
+                         rho: f64, c: f64, dt: f64, lag: f64, on: int, pself: wp.array(dtype=f64)):
         """p_enc = sampled p - the bubble's own deposited near field.  A volume source Q(t) = 4 pi R^2 R' spread
         with a Gaussian of width sigma raises the incompressible pressure at x by rho Q' (G * 1/(4 pi r))(x);
         averaged again with the same Gaussian it is rho (R^2 R'' + 2 R R'^2) / (sigma sqrt(pi))
@@ -298,7 +302,14 @@ def build(real, ns) -> None:
         if active[b] == 0 or on == 0:
             return
         r = R[b]
-        p_s[b] = p_s[b] - rho * (r * r * Rdd[b] + f64(2.0) * r * Rd[b] * Rd[b]) / (sigma[b] * f64(1.7724538509055159))
+        inc = rho * (r * r * Rdd[b] + f64(2.0) * r * Rd[b] * Rd[b]) / (sigma[b] * f64(1.7724538509055159))
+        # the grid builds this field up over the acoustic time of the kernel, tau = lag sigma / c: relax to it
+        tau = lag * sigma[b] / c
+        ps = pself[b] + (inc - pself[b]) * (f64(1.0) - wp.exp(-dt / tau))
+        if lag <= f64(0.0):
+            ps = inc
+        pself[b] = ps
+        p_s[b] = p_s[b] - ps
 
     for name, obj in list(locals().items()):
         if name not in ("real", "ns", "M"):

@@ -1,0 +1,251 @@
+"""The nuclei as a module of the coupling loop (``Case.nuclei``): seeding, injection, series, VTK, checkpoints."""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import warp as wp
+from scipy.integrate import solve_ivp
+
+from ..bubble import BubbleParams, keller_herring_accel
+from ..config import Case
+from ..contracts import BlowUp
+from ..driving import driving_pressure, driving_pressure_rate
+from ..grid import Grid
+from .options import NucleiConfig, SizeConfig, SizeDistribution
+from .solver import STATE_FIELDS, GridInfo, LiquidProps, NucleiSolver
+
+SIDES = ("x_lo", "x_hi", "y_lo", "y_hi", "z_lo", "z_hi")
+
+
+def draw_radii(size: SizeConfig, m: int, rng: np.random.Generator) -> np.ndarray:
+    """m equilibrium radii from a size distribution [m]."""
+    if size.distribution == SizeDistribution.MONODISPERSE:
+        return np.full(m, size.R_median)
+    if size.distribution == SizeDistribution.LOG_NORMAL:
+        return np.clip(np.exp(rng.normal(math.log(size.R_median), size.ln_sigma, m)), size.R_min, size.R_max)
+    q = 1.0 - size.power_exponent  # inverse CDF of p ~ R^-a on [R_min, R_max]
+    u = rng.uniform(0.0, 1.0, m)
+    if abs(q) < 1e-12:
+        return size.R_min * (size.R_max / size.R_min) ** u
+    return (size.R_min**q + u * (size.R_max**q - size.R_min**q)) ** (1.0 / q)
+
+
+def seed_region(region, rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray]:
+    lo, hi = np.asarray(region.lo, float), np.asarray(region.hi, float)
+    pts: list[np.ndarray] = []
+    tries = 0
+    while len(pts) < region.count and tries < 1000 * max(region.count, 1):
+        tries += 1
+        x = rng.uniform(lo, hi)
+        if region.sphere and np.sum(((x - 0.5 * (lo + hi)) / (0.5 * (hi - lo))) ** 2) > 1.0:
+            continue
+        if region.min_spacing > 0 and pts and np.min(np.linalg.norm(np.asarray(pts) - x, axis=1)) < region.min_spacing:
+            continue
+        pts.append(x)
+    pos = np.asarray(pts).reshape(-1, 3)
+    return pos, draw_radii(region.size, len(pos), rng)
+
+
+class NucleiModule:
+    """Adapter around NucleiSolver; ``sample(fluid)`` / ``step`` / ``deposit(fluid)`` in the loop's order."""
+
+    name = "nuclei"
+    units = {"nuclei_count": "1", "nuclei_gas_volume": "m^3", "nuclei_void_fraction_max": "1", "nuclei_R0": "m",
+             "nuclei_collapses": "1", "nuclei_cap_hits": "1", "nuclei_R_min_over_R0": "1",
+             "nuclei_liquid_mass_error": "1"}
+
+    def __init__(self, case: Case, device):
+        self.case, self.cfg = case, case.nuclei
+        cfg: NucleiConfig = self.cfg
+        dev = device.warp if hasattr(device, "warp") else str(device)
+        grid = Grid.from_axes(case.fluid.axes, case.fluid.geometry.value)
+        self.ginfo = GridInfo.from_grid(grid, {s: case.fluid.boundaries.kind(s).value for s in SIDES})
+        lq = case.liquid
+        self.liquid = LiquidProps(lq.density, lq.sound_speed, lq.viscosity if cfg.include_viscosity else 0.0,
+                                  lq.surface_tension if cfg.include_surface_tension else 0.0,
+                                  lq.vapor_pressure if cfg.include_vapor else 0.0)
+        seeds = [self._hand_placed()] + [seed_region(r, np.random.default_rng(r.seed)) + (None,) for r in cfg.regions]
+        count = sum(len(s[1]) for s in seeds)
+        inj = cfg.inflow
+        cap = cfg.capacity or int(count + (1.1 * inj.rate * case.time.t_end + 8 if inj is not None else 0))
+        real = wp.float64 if case.precision.value == "float64" else wp.float32
+        self.solver = NucleiSolver(cfg, self.liquid, self.ginfo, capacity=cap, real=real, device=dev)
+        for pos, R0, peq in seeds:
+            if len(R0):
+                p_eq = np.full(len(R0), cfg.equilibrium_pressure) if peq is None else peq
+                self.solver.add(pos, R0, np.zeros((len(R0), 3)) if peq is None else self._hand_vel, p_eq)
+        self.injected = 0
+        self.cap_hits = 0
+        self.removed = 0
+        self.view = None
+        self.mass0 = None
+        self._last_dt = 0.0  # the flow step before the next sample (the fluid has just taken it)
+
+    def _hand_placed(self):
+        b = self.cfg.bubbles
+        self._hand_vel = np.array([n.velocity for n in b], dtype=float).reshape(-1, 3)
+        peq = np.array([self.cfg.equilibrium_pressure if n.equilibrium_pressure is None else n.equilibrium_pressure
+                        for n in b], dtype=float)
+        return np.array([n.position for n in b], dtype=float).reshape(-1, 3), np.array([n.R0 for n in b]), peq
+
+    # ------------------------------------------------------------ the loop
+    def max_dt(self, t: float) -> float:
+        return self.solver.max_dt() if self.cfg.two_way else math.inf
+
+    def sample(self, arg):
+        """sample(fluid): sample the fluid at the nuclei (loop order); sample(t: float): the series row."""
+        if isinstance(arg, (int, float)):
+            return self._series_row(float(arg))
+        view = getattr(arg, "solver", arg)  # the fluid adapter or a FluidView
+        if self.view is None:
+            if tuple(view.grid.halos) != tuple(self.ginfo.halos) or tuple(view.grid.cells) != tuple(self.ginfo.cells):
+                raise ValueError("nuclei: the fluid grid differs from the one the nuclei were built for")
+            self.view = view
+            if self.cfg.two_way:
+                view.source = self.solver.source
+        self.solver.sample(view.w, view.nmat, self._last_dt)
+        return None
+
+    def step(self, t: float, dt: float) -> None:
+        self._inject(t, dt)
+        self._last_dt = dt
+        self.solver.step(t, dt)
+        hits, gone = self.solver.take_counters()
+        self.cap_hits += hits
+        self.removed += gone
+
+    def deposit(self, fluid=None) -> None:
+        if self.cfg.two_way:
+            self.solver.deposit()
+        R = self.solver.R.numpy()[: self.solver.used] if self.solver.used <= 64 else None
+        if R is not None and not np.all(np.isfinite(R)):
+            raise BlowUp("nuclei", -1, math.nan, f"nucleus {int(np.argmax(~np.isfinite(R)))}", "non-finite radius")
+
+    def _inject(self, t: float, dt: float) -> None:
+        inj = self.cfg.inflow
+        if inj is None or inj.rate <= 0:
+            return
+        due = int(math.floor(inj.rate * (t + dt))) - self.injected
+        if due <= 0:
+            return
+        rng = np.random.default_rng([inj.seed, self.injected])  # counter-based: a restart draws the same nuclei
+        lo, hi = np.asarray(inj.lo, float), np.asarray(inj.hi, float)
+        pos = rng.uniform(lo, np.maximum(hi, lo), (due, 3))
+        a, sd = divmod(SIDES.index(inj.side), 2)
+        R0 = draw_radii(inj.size, due, rng)
+        face = (self.ginfo.lo, self.ginfo.hi)[sd][a]
+        pos[:, a] = face + (R0 * 1.0001 if sd == 0 else -R0 * 1.0001)
+        self.solver.add(pos, R0, np.tile(inj.velocity, (due, 1)), np.full(due, self.cfg.equilibrium_pressure))
+        self.injected += due
+
+    # ------------------------------------------------------------- output
+    def _series_row(self, t: float) -> dict[str, float]:
+        s = self.solver
+        n = s.used
+        act = s.active.numpy()[:n] != 0
+        R = s.R.numpy()[:n]
+        ext = s.ext.numpy()[:n]
+        share = s.share.numpy()[:n]
+        row = {"nuclei_count": float(act.sum()),
+               "nuclei_gas_volume": float((share * 4.0 / 3.0 * np.pi * R**3)[act].sum()),
+               "nuclei_void_fraction_max": float(s.field.numpy()[0].max()) if self.cfg.two_way else 0.0,
+               "nuclei_R0": float(R[0]) if n else math.nan,
+               "nuclei_collapses": float(ext[:, 5].sum()), "nuclei_cap_hits": float(self.cap_hits),
+               "nuclei_R_min_over_R0": float(ext[:, 6].min()) if n else math.nan}
+        row["nuclei_liquid_mass_error"] = self._liquid_mass_error()
+        return row
+
+    def _liquid_mass_error(self) -> float:
+        """(M - M0) / M0 of the liquid mass sum (1 - alpha) rho V (source form: not conserved to round-off)."""
+        v = self.view
+        if v is None or not self.cfg.two_way or self.solver.cell_count > 2_000_000:
+            return math.nan
+        w = v.grid.interior(v.w.numpy())
+        n = v.nmat
+        rho = (w[:n] * w[n:2 * n]).sum(axis=0)
+        m = float(((1.0 - self.solver.field.numpy()[0]) * rho).sum() * np.prod(self.ginfo.dx))
+        if self.mass0 is None:
+            self.mass0 = m
+        return (m - self.mass0) / self.mass0
+
+    def summary(self, series: dict[str, np.ndarray]) -> dict[str, tuple[float, str]]:
+        s = self.solver
+        n = s.used
+        ext = s.ext.numpy()[:n]
+        out = {"nuclei_seeded": (float(n), "1"), "nuclei_injected": (float(self.injected), "1"),
+               "nuclei_removed": (float(self.removed), "1"), "nuclei_cap_hits": (float(self.cap_hits), "1"),
+               "nuclei_collapses": (float(ext[:, 5].sum()) if n else 0.0, "1")}
+        if n:
+            out.update({"nuclei_R_max": (float(ext[0, 1]), "m"), "nuclei_t_R_max": (float(ext[0, 0]), "s"),
+                        "nuclei_t_min": (float(ext[0, 2]) if ext[0, 5] else math.nan, "s"),
+                        "nuclei_R_min": (float(ext[0, 3]) if ext[0, 5] else math.nan, "m")})
+        if "nuclei_liquid_mass_error" in series and np.isfinite(series["nuclei_liquid_mass_error"]).any():
+            e = series["nuclei_liquid_mass_error"]
+            out["liquid_mass_error"] = (float(np.nanmax(np.abs(e))), "1")
+        if self.cfg.reference_ode and n:
+            ref = self.reference_ode(float(s.R0.numpy()[0]), float(s.pg0.numpy()[0]))
+            for key, mine, theirs in (("R_max_error", ext[0, 1], ref[1]), ("t_min_error", ext[0, 2], ref[2]),
+                                      ("R_min_error", ext[0, 3], ref[3])):
+                out[key] = ((float(mine) - theirs) / theirs if ext[0, 5] else math.nan, "1")
+            out.update({"reference_R_max": (ref[1], "m"), "reference_t_min": (ref[2], "s"),
+                        "reference_R_min": (ref[3], "m")})
+        return out
+
+    def reference_ode(self, R0: float, pg0: float) -> tuple[float, float, float, float]:
+        """(t_Rmax, R_max, t_min, R_min) of gpucav.bubble's Keller-Herring/Miksis ODE at p_enc = driving(t)."""
+        lq, cfg, drv = self.liquid, self.cfg, self.case.driving
+        prm = BubbleParams(R0, pg0, cfg.polytropic_k, lq.pv, lq.sigma, lq.mu, lq.rho, lq.c, 1.0, 1.0, 1.0)
+        t_end = self.case.time.t_end
+
+        def f(t, y):
+            return [y[1], keller_herring_accel(y[0], y[1], driving_pressure(drv, max(t, 1e-300)), prm,
+                                               dp_enc_dt=driving_pressure_rate(drv, t))]
+
+        def turn(t, y):
+            return y[1]
+
+        sol = solve_ivp(f, (0.0, t_end), [R0, 0.0], method="Radau", rtol=1e-10, atol=[1e-15, 1e-9], events=turn)
+        te, ye = sol.t_events[0], sol.y_events[0]
+        mx = next(((t, y[0]) for t, y in zip(te, ye) if f(t, y)[1] < 0), (math.nan, math.nan))
+        mn = next(((t, y[0]) for t, y in zip(te, ye) if t > mx[0] and f(t, y)[1] > 0), (math.nan, math.nan))
+        return float(mx[0]), float(mx[1]), float(mn[0]), float(mn[1])
+
+    def state_dict(self) -> dict[str, np.ndarray]:
+        d = self.solver.host_state()
+        d.update({"field": self.solver.field.numpy().copy(), "p_new": self.solver.p_new.numpy().copy(),
+                  "counts": np.array([self.solver.used, int(self.solver.sampled), self.injected, self.cap_hits,
+                                      self.removed]),
+                  "mass0": np.array(math.nan if self.mass0 is None else self.mass0)})
+        return d
+
+    def load_state_dict(self, d: dict[str, np.ndarray]) -> None:
+        s = self.solver
+        s.load_host_state({k: d[k] for k in STATE_FIELDS})
+        s.field.assign(np.asarray(d["field"]))
+        s.p_new.assign(np.asarray(d["p_new"]))
+        used, sampled, self.injected, self.cap_hits, self.removed = (int(x) for x in d["counts"])
+        s.used, s.sampled = used, bool(sampled)
+        m0 = float(d["mass0"])
+        self.mass0 = None if math.isnan(m0) else m0
+
+    def vtk_datasets(self, t: float) -> dict:
+        import pyvista as pv  # noqa: PLC0415  (optional heavy dependency)
+
+        s = self.solver
+        act = s.active.numpy()[: s.used] != 0
+        pts = s.pos.numpy()[: s.used][act]
+        cloud = pv.PolyData(pts if len(pts) else np.zeros((0, 3)))
+        if len(pts):
+            cloud.point_data["R"] = s.R.numpy()[: s.used][act]
+            cloud.point_data["velocity"] = s.vel.numpy()[: s.used][act]
+            cloud.point_data["p_enc"] = s.p_new.numpy()[: s.used][act]
+            cloud.point_data["id"] = s.ident.numpy()[: s.used][act]
+        return {"nuclei": cloud}
+
+
+def make_module(case: Case, device) -> NucleiModule:
+    return NucleiModule(case, device)
+
+
+__all__ = ["NucleiModule", "make_module", "draw_radii", "seed_region"]
