@@ -33,6 +33,14 @@ def draw_radii(size: SizeConfig, m: int, rng: np.random.Generator) -> np.ndarray
 
 def seed_region(region, rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray]:
     lo, hi = np.asarray(region.lo, float), np.asarray(region.hi, float)
+    if region.min_spacing <= 0:  # vectorised (10^7 nuclei): oversample the box, keep the ball if asked
+        pos = np.zeros((0, 3))
+        while len(pos) < region.count:
+            x = rng.uniform(lo, hi, (2 * region.count + 16, 3))
+            if region.sphere:
+                x = x[np.sum(((x - 0.5 * (lo + hi)) / (0.5 * (hi - lo))) ** 2, axis=1) <= 1.0]
+            pos = np.concatenate([pos, x])[: region.count]
+        return pos, draw_radii(region.size, len(pos), rng)
     pts: list[np.ndarray] = []
     tries = 0
     while len(pts) < region.count and tries < 1000 * max(region.count, 1):
