@@ -237,5 +237,6 @@ def build_simulation(case: Case, device: Any) -> Simulation:
             particles.couple(fluid.solver)  # installs its source hook
         modules.append(particles)
     handoff = bool(fluid is not None and bem is not None and getattr(case.bem, "handoff_to_fluid", False))
-    return Simulation(case=case, modules=modules, fluid=fluid, nuclei=nuclei, particles=particles, coating=coating, bem=bem,
+    return Simulation(case=case, modules=modules, fluid=fluid, nuclei=nuclei, particles=particles,
+                      coating=coating, bem=bem,
                       handoff=handoff)

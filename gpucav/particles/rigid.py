@@ -326,8 +326,9 @@ class RigidBodies:
 
 @dataclass
 class EventLog:
-    """First times [s] of sliding, rolling (tilt > 1e-3 rad in contact), lifting (lowest point off the
-    wall by > 1e-3 sizes) and detachment (off by > detach_height sizes for > detach_duration)."""
+    """First times [s] of sliding (slipping in contact, moved > 1e-3 sizes along the wall), rolling (tilt
+    > 1e-3 rad in contact), lifting (lowest point off the wall by > 1e-3 sizes) and detachment (off by
+    > detach_height sizes for > detach_duration; detach_time is when it left)."""
 
     size: np.ndarray
     detach_height: float
@@ -346,7 +347,10 @@ class EventLog:
         gap = bodies.lowest_gap()
         self.dz_max = np.maximum(self.dz_max, gap)
         first = lambda arr, cond: np.where(np.isnan(arr) & cond, t, arr)  # noqa: E731
-        self.t_slide = first(self.t_slide, bodies.sliding)
+        moved = bodies.x - bodies.x0
+        moved[:, bodies.wall_axis] = 0.0
+        slid = np.linalg.norm(moved, axis=1) > 1e-3 * self.size
+        self.t_slide = first(self.t_slide, bodies.sliding & slid & (bodies.contacts > 0))
         tilt = rotation_angle(bodies.q, bodies.q0)
         self.t_roll = first(self.t_roll, (tilt > 1e-3) & (bodies.contacts > 0))
         self.t_lift = first(self.t_lift, gap > 1e-3 * self.size)
