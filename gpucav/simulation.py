@@ -4,7 +4,7 @@ Each physics module that a Case switches on is wrapped in a small adapter that
 satisfies :class:`Module`.  ``Simulation.advance`` runs them in physical order:
 
     dt = min(module dt limits, time to the next output event)
-    fluid step -> nuclei sample/step/deposit -> particles -> coating (sub-cycled,
+    fluid step -> nuclei sample_fluid/step/deposit -> particles -> coating (sub-cycled,
     with the fluid's new wall pressures) -> stand-alone solvers (bubble ODE, BEM)
     -> t += dt -> samples / VTK / checkpoints
 
@@ -135,7 +135,7 @@ class Simulation:
         if fluid is not None:
             fluid.step(t, dt)
         if self.nuclei is not None and fluid is not None:
-            self.nuclei.sample(fluid)
+            self.nuclei.sample_fluid(fluid)
             self.nuclei.step(t, dt)
             self.nuclei.deposit(fluid)
         if self.particles is not None:

@@ -101,11 +101,14 @@ class NucleiModule:
     def max_dt(self, t: float) -> float:
         return self.solver.max_dt() if self.cfg.two_way else math.inf
 
-    def sample(self, arg):
-        """sample(fluid): sample the fluid at the nuclei (loop order); sample(t: float): the series row."""
-        if isinstance(arg, (int, float)):
-            return self._series_row(float(arg))
-        view = getattr(arg, "solver", arg)  # the fluid adapter or a FluidView
+    def sample(self, t: float) -> dict[str, float]:
+        """The series row at an output sample."""
+        return self._series_row(float(t))
+
+    def sample_fluid(self, fluid) -> None:
+        """Loop order, after the fluid step: read the fluid (a contracts.FluidView, or the fluid adapter
+        holding one as ``solver``) at the nuclei; the first call checks the grid and installs the source hook."""
+        view = getattr(fluid, "solver", fluid)
         if self.view is None:
             if tuple(view.grid.halos) != tuple(self.ginfo.halos) or tuple(view.grid.cells) != tuple(self.ginfo.cells):
                 raise ValueError("nuclei: the fluid grid differs from the one the nuclei were built for")
@@ -113,7 +116,6 @@ class NucleiModule:
             if self.cfg.two_way:
                 view.source = self.solver.source
         self.solver.sample(view.w, view.nmat, self._last_dt)
-        return None
 
     def step(self, t: float, dt: float) -> None:
         self._inject(t, dt)

@@ -68,7 +68,7 @@ def run_bench(device, nuclei=(10**4, 10**5, 10**6, 10**7), n: int = 256, steps: 
             fl.step(t, dt)
             _sync(dev)
             b = time.perf_counter()
-            nu.sample(fl)
+            nu.sample_fluid(fl)
             nu.step(t, dt)
             nu.deposit(fl)
             _sync(dev)
