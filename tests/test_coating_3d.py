@@ -1,4 +1,5 @@
-"""3D MPM coating (quarter domain): plane P wave against c_p and a Johnson-Cook pit smoke run."""
+"""3D MPM coating (quarter domain): plane P wave against c_p, a Johnson-Cook pit smoke run, and an
+elastic bar thrown at the contact wall against the r-z model (the same kernels, one dimension up)."""
 from __future__ import annotations
 
 import math
@@ -20,7 +21,7 @@ def test_3d_p_wave_and_absorbing_bottom(cpu_device):
     velocity P/(rho c_p) within 3%; reflected energy from the absorbing bottom < 5%
     (measured 0.1%).
     """
-    from gpucav.coating.solver3d import CoatingMPM3D
+    from gpucav.coating.solver import CoatingMPM
 
     rho, g, L, cells = 1000.0, 0.5e9, 1e-3, 20
     cp = math.sqrt((2 * g + 4 * g / 3) / rho)
@@ -31,7 +32,7 @@ def test_3d_p_wave_and_absorbing_bottom(cpu_device):
                                                 bulk_modulus=2 * g, shear_modulus=g),
                         load=LoadConfig(amplitude=1e6, radius=1.0, spatial=Spatial.UNIFORM,
                                         temporal=Temporal.GAUSSIAN, t_peak=3 * w, duration=w))
-    s = CoatingMPM3D(cfg, cpu_device)
+    s = CoatingMPM(cfg, cpu_device)
     x0 = s.x0.to_numpy()
     col = np.flatnonzero((x0[:, 0] == x0[:, 0].min()) & (x0[:, 1] == x0[:, 1].min()))
     probes = [col[np.argmin(np.abs(x0[col, 2] - (L - d)))] for d in (0.25 * L, 0.75 * L)]
@@ -126,3 +127,53 @@ def test_3d_quarter_domain_matches_axisymmetric(cpu_device):
         peaks.append(max(pit))
     assert peaks[0] > 1e-7
     assert abs(peaks[1] / peaks[0] - 1) < 0.03
+
+
+def _bar_rebound(cpu_device, geometry):
+    """Mean axial velocity of an elastic copper bar (L = 4 mm, half-width 0.4 mm, 40 cells
+    along it) thrown at 10 m/s onto the frictionless one-sided 'contact' wall, sampled at
+    60 instants over 3 L/c0; returns (zero-crossing time / (L/c0), rebound speed / V0)."""
+    from gpucav.coating.solver import CoatingMPM
+
+    L, R, V0 = 4e-3, 0.4e-3, 10.0
+    cfg = CoatingConfig(geometry=geometry, thickness=L, width=R, cells_across=40, headroom=0.1,
+                        bottom=Bottom.CONTACT, side=Side.FREE, initial_velocity=(0.0, -V0),
+                        material=MaterialConfig(model=MaterialModel.ELASTIC, preset=Preset.COPPER),
+                        load=LoadConfig(amplitude=0.0))
+    mpm = CoatingMPM(cfg, cpu_device)
+    m = mpm.mat
+    c0 = math.sqrt(9 * m.bulk_modulus * m.shear_modulus / (3 * m.bulk_modulus + m.shear_modulus) / m.density)
+    t_wave = L / c0
+    times = np.linspace(0.0, 3.0 * t_wave, 61)
+    vmean = []
+    for a, b in zip(times[:-1], times[1:]):
+        mpm.advance(a, b - a)
+        v = mpm.v.to_numpy()[:, -1]
+        vmean.append(float(np.sum(mpm.mass_np * v) / np.sum(mpm.mass_np)))
+    vmean, t = np.array(vmean), times[1:]
+    k = int(np.argmax(vmean > 0.0))
+    t_cross = t[k - 1] + (t[k] - t[k - 1]) * (-vmean[k - 1]) / (vmean[k] - vmean[k - 1])
+    return t_cross / t_wave, float(np.mean(vmean[t > 2.5 * t_wave])) / V0
+
+
+def test_3d_contact_wall_and_initial_velocity_match_axisymmetric(cpu_device):
+    """The contact wall and the initial velocity in 3D (a square bar, quarter domain) against
+    the r-z model of a round bar of the same half-width, both against 1D wave theory: the
+    mean velocity crosses zero at L/c0 and the bar leaves at +V0.  Tolerances: crossing
+    within 10% of L/c0 and rebound 0.85-1.0 V0 for both (L/D = 5 and 4 cells across the
+    half-width: lateral inertia delays and dissipates a little; node clipping may only
+    remove energy), and 3D within 3% of r-z in both (same kernels, one dimension up: the
+    square and round sections differ only in their lateral modes).  Measured: r-z 1.002 / 0.934,
+    3D 1.006 / 0.927 (0.4% and 0.7% apart).  Options: a 3D contact case validates; v_x != 0 is refused in 3D."""
+    ok = CoatingConfig(geometry=Geometry.THREE_D, bottom=Bottom.CONTACT, initial_velocity=(0.0, -5.0),
+                       load=LoadConfig(amplitude=0.0))
+    assert Case(name="c3", time=TimeConfig(t_end=1e-6), coating=ok).validate() == []
+    bad = Case(name="c3", time=TimeConfig(t_end=1e-6),
+               coating=CoatingConfig(geometry=Geometry.THREE_D, initial_velocity=(1.0, 0.0))).validate()
+    assert any(m.startswith("coating.initial_velocity:") and "v_x must be 0" in m for m in bad)
+    cross2, reb2 = _bar_rebound(cpu_device, Geometry.AXISYMMETRIC)
+    cross3, reb3 = _bar_rebound(cpu_device, Geometry.THREE_D)
+    for cross, reb in ((cross2, reb2), (cross3, reb3)):
+        assert abs(cross - 1.0) < 0.10, (cross2, cross3)
+        assert 0.85 < reb <= 1.0, (reb2, reb3)
+    assert abs(cross3 / cross2 - 1.0) < 0.03 and abs(reb3 / reb2 - 1.0) < 0.03, (cross2, cross3, reb2, reb3)

@@ -40,10 +40,8 @@ def _case(coating, t_end):
 def test_impact_options_validated():
     ok = CoatingConfig(bottom=Bottom.CONTACT, initial_velocity=(0.0, -10.0), load=LoadConfig(amplitude=0.0))
     assert _case(ok, 1e-6).validate() == []
-    msgs = _case(CoatingConfig(geometry=Geometry.THREE_D, bottom=Bottom.CONTACT, initial_velocity=(0.0, -1.0)),
-                 1e-6).validate()
-    assert any(m.startswith("coating.bottom:") and "2D" in m for m in msgs)
-    assert any(m.startswith("coating.initial_velocity:") and "2D" in m for m in msgs)
+    three_d = CoatingConfig(geometry=Geometry.THREE_D, bottom=Bottom.CONTACT, initial_velocity=(0.0, -1.0))
+    assert _case(three_d, 1e-6).validate() == []  # one MPM code: the impact wall exists in 3D too
     radial = _case(CoatingConfig(initial_velocity=(1.0, 0.0)), 1e-6).validate()
     assert any(m.startswith("coating.initial_velocity:") and "v_x must be 0" in m for m in radial)
     nan = _case(CoatingConfig(geometry=Geometry.PLANAR, initial_velocity=(math.nan, 0.0)), 1e-6).validate()

@@ -1,8 +1,8 @@
 """Coating module: explicit MPM layer (Taichi) that pits, deforms and fails under wall pressure.
 
 Files: ``options.py`` (the Case section and ``check_case``), ``materials.py``
-(presets, their sources, resolution), ``solver.py`` / ``solver3d.py`` (the 2D
-and 3D drivers, on arrays and options sections), ``table_load.py`` (tabulated
+(presets, their sources, resolution), ``solver.py`` (the driver, one code for
+plane strain, r-z and 3D, on arrays and options sections), ``table_load.py`` (tabulated
 p(r, t)), ``adapter.py`` (the loop's Module, ``make_module(case, device)``),
 ``plots.py``, ``bench.py``; the Taichi kernels are in ``gpucav.kernels.coating``.
 

@@ -1,8 +1,8 @@
 """The coating's Module adapter: what the coupling loop drives (docs/CONTRIBUTING-modules.md).
 
-``make_module(case, device)`` returns a :class:`CoatingModule` wrapping the 2D
-solver ``solver.CoatingMPM`` or the 3D ``solver3d.CoatingMPM3D`` (Taichi
-kernels in ``gpucav.kernels.coating``).  It reads the fluid's wall pressure as a
+``make_module(case, device)`` returns a :class:`CoatingModule` wrapping the
+solver ``solver.CoatingMPM`` (one code for plane strain, r-z and 3D; Taichi
+kernels in ``gpucav.kernels.coating.mpm``).  It reads the fluid's wall pressure as a
 :class:`gpucav.contracts.WallLoad` and hands the surface velocity back.
 """
 from __future__ import annotations
@@ -15,19 +15,17 @@ from ..contracts import WallLoad
 from .options import Bottom, CoatingConfig, Coupling, Geometry, LoadSource
 from .plots import plot_fields, plot_pit_history, plot_profile
 from .solver import CoatingMPM
-from .solver3d import CoatingMPM3D
 
 
 class CoatingModule:
-    """Adapter between the coupling loop and CoatingMPM / CoatingMPM3D."""
+    """Adapter between the coupling loop and CoatingMPM."""
 
     name = "coating"
 
     def __init__(self, case, device):
         self.case = case
         self.cfg: CoatingConfig = case.coating
-        Solver = CoatingMPM3D if self.cfg.geometry == Geometry.THREE_D else CoatingMPM
-        self.mpm = Solver(self.cfg, device, precision=case.precision.value)
+        self.mpm = CoatingMPM(self.cfg, device, precision=case.precision.value)
         self.axisym = self.cfg.geometry == Geometry.AXISYMMETRIC
         per = "/m" if self.cfg.geometry == Geometry.PLANAR else ""
         self.units = {
@@ -39,12 +37,11 @@ class CoatingModule:
         self._p_centre = 0.0
         self._initial_top = self.mpm.top_surface()
         # a body thrown at a rigid wall (Taylor test): track its shape and energy budget
-        self.impact = self.cfg.geometry != Geometry.THREE_D and (
-            self.cfg.bottom == Bottom.CONTACT or any(v != 0.0 for v in self.cfg.initial_velocity))
+        self.impact = self.cfg.bottom == Bottom.CONTACT or any(v != 0.0 for v in self.cfg.initial_velocity)
         if self.impact:
             self.units.update(body_length="m", body_half_width="m", kinetic_energy="J" + per,
                               plastic_work="J" + per)
-            self._total = 2.0 * math.pi if self.axisym else 1.0  # per radian -> whole body in r-z
+            self._total = self.mpm.total_factor  # per radian -> whole body in r-z, quarter -> whole in 3D
             self._ke0 = self._total * self.mpm.energies()[0]
             self._shape0 = self.mpm.body_shape()
 

@@ -1,8 +1,8 @@
 """Case section for the coating module (explicit MPM, gpucav/coating).
 
 The coating is a layer of thickness ``thickness`` on a rigid substrate (or a
-free-standing plate), modelled in 2D axisymmetric (r-z) or plane strain
-(x-y) by the material point method.  The top surface z = thickness is loaded by
+free-standing plate), modelled in 2D axisymmetric (r-z), plane strain (x-z)
+or 3D (a quarter domain) by one material point code.  The top surface z = thickness is loaded by
 a pressure: a synthetic pulse p(r, t) = P_m f(r/dr) g(t) for stand-alone runs,
 or the fluid's wall-pressure map every fluid step.  With ``bottom = contact`` and
 an ``initial_velocity`` towards z = 0 the block is instead a free body thrown at a
@@ -187,7 +187,7 @@ class CoatingConfig:
     side: Side = Side.ABSORBING
     cfl: float = 0.3  # MPM sub-step: dt = cfl dx / (c_p + |v|_max) [-]
     fbar: bool = True  # smooth J through the grid (F-bar) to avoid volumetric locking
-    initial_velocity: tuple[float, float] = (0.0, 0.0)  # (v_x, v_z) of every particle at t = 0 (2D only) [m/s]
+    initial_velocity: tuple[float, float] = (0.0, 0.0)  # (v_x, v_z) of every particle at t = 0 (3D: v_y = 0) [m/s]
     wall_friction: float = 0.0  # Coulomb friction coefficient of the 'contact' wall [-]
     material: MaterialConfig = field(default_factory=MaterialConfig)
     load: LoadConfig = field(default_factory=LoadConfig)
@@ -201,16 +201,15 @@ class CoatingConfig:
         v0 = tuple(self.initial_velocity)
         if len(v0) != 2 or not all(isinstance(c, (int, float)) and math.isfinite(c) for c in v0):
             p.append(f"initial_velocity: must be two finite numbers (v_x, v_z) in m/s, got {self.initial_velocity!r}")
-        elif self.geometry == Geometry.THREE_D and any(c != 0.0 for c in v0):
-            p.append("initial_velocity: only the 2D models (axisymmetric, planar) take an initial velocity")
         elif self.geometry == Geometry.AXISYMMETRIC and v0[0] != 0.0:
             p.append(f"initial_velocity: v_x must be 0 in the axisymmetric model (radial motion of the axis),"
+                     f" got {v0[0]}")
+        elif self.geometry == Geometry.THREE_D and v0[0] != 0.0:
+            p.append(f"initial_velocity: v_x must be 0 in the 3d model (x = 0 and y = 0 are symmetry planes),"
                      f" got {v0[0]}")
         p += in_range(self.wall_friction, "wall_friction", 0.0, 10.0)
         if self.wall_friction > 0 and self.bottom != Bottom.CONTACT:
             p.append(f"wall_friction: only the 'contact' bottom has friction, got bottom = '{self.bottom.value}'")
-        if self.bottom == Bottom.CONTACT and self.geometry == Geometry.THREE_D:
-            p.append("bottom: 'contact' (rigid impact wall) is implemented for the 2D models only")
         if self.thickness > 0 and self.width > 0 and self.cells_across >= 2:
             dx = self.thickness / self.cells_across
             nx = math.ceil(self.width / dx)

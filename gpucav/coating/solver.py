@@ -1,10 +1,16 @@
-"""CoatingMPM: the explicit MPM coating driver (state, loads, sub-cycling, outputs).
+"""CoatingMPM: the explicit MPM coating driver (state, loads, sub-cycling, outputs), one code
+for plane strain, axisymmetric r-z and the 3D quarter domain.
 
 The layer occupies 0 <= x <= width, 0 <= z <= thickness (x is r in the
-axisymmetric model).  Particles start on a regular lattice, ``ppc`` per cell and
-direction.  Quantities stored per particle are per radian (axisymmetric) or per
-metre of depth (planar): mass m = rho V0 with V0 = r0 hp^2 or hp^2.  Report
-totals multiply by 2 pi in r-z.  Kernels: kernels/coating/mpm2d.py (gpucav.kernels.coating.mpm2d).
+axisymmetric model); in 3D also 0 <= y <= width, a quarter of the layer with
+symmetry planes x = 0 and y = 0 (the load is centred on the z axis, so the
+synthetic pressure p(r, t) with r = sqrt(x^2 + y^2) is the same radial table).
+Particles start on a regular lattice, ``ppc`` per cell and direction.
+Quantities stored per particle are per radian (axisymmetric), per metre of
+depth (planar) or true 3D values: mass m = rho V0 with V0 = r0 hp^2, hp^2 or
+hp^3.  Report totals multiply by 2 pi in r-z and by 4 (the quarter) in 3D.
+Kernels: kernels/coating/mpm.py (gpucav.kernels.coating.mpm), compiled per
+(dim, axisym, unroll) and precision.
 """
 from __future__ import annotations
 
@@ -13,8 +19,9 @@ import math
 
 import numpy as np
 import taichi as ti  # importing Taichi (and the kernels) does not init it: init_taichi below does
+from scipy.interpolate import RegularGridInterpolator
 
-import gpucav.kernels.coating.mpm2d as K
+import gpucav.kernels.coating.mpm as K
 
 from ..contracts import BlowUp
 from ..device import init_taichi
@@ -28,7 +35,7 @@ _MODEL = {MaterialModel.ELASTIC: K.ELASTIC, MaterialModel.VISCOELASTIC: K.VISCO,
 _BOTTOM = {Bottom.BONDED: K.B_BONDED, Bottom.ABSORBING: K.B_ABSORBING, Bottom.FREE: K.B_FREE, Bottom.SLIP: K.B_SLIP,
            Bottom.CONTACT: K.B_CONTACT}
 _SIDE = {Side.ABSORBING: K.S_ABSORBING, Side.FREE: K.S_FREE, Side.SLIP: K.S_SLIP}
-GHOST = 3  # ghost node layers below x = 0 and z = 0
+GHOST = 3  # ghost node layers below x = 0 (y = 0) and z = 0
 
 
 def spatial_shape(kind: Spatial, s: np.ndarray) -> np.ndarray:
@@ -55,19 +62,23 @@ def temporal_shape(kind: Temporal, t: float, t_peak: float, duration: float) -> 
     return min(t / t_peak, 1.0) if t_peak > 0 else 1.0
 
 
+
+
 class CoatingMPM:
-    """State and stepping of one MPM coating layer on a Taichi arch."""
+    """State and stepping of one MPM coating layer (2D or 3D) on a Taichi arch."""
 
     STATE_KEYS = ("x", "x0", "v", "C", "F", "be", "J", "ep", "temp", "visc", "tau", "vm", "jbar", "state")
-    table = None  # PressureTable when load.source = table (set in __init__; the 3D subclass has none)
 
     def __init__(self, cfg: CoatingConfig, device, *, precision: str = "float64"):
         init_taichi(device, default_fp=precision)
         self.ti = ti
         self.cfg = cfg
         self.mat: Constants = resolve(cfg.material)
+        self.dim = d = 3 if cfg.geometry == Geometry.THREE_D else 2
         self.axisym = cfg.geometry == Geometry.AXISYMMETRIC
-        fp = ti.f64 if precision == "float64" else ti.f32
+        # unrolled 3^dim P2G/G2P stencils: always in 2D; in 3D fast on GPUs but slow to compile on CPUs
+        self._unroll = d == 2 or bool(device.is_cuda)
+        fp = self._fp = ti.f64 if precision == "float64" else ti.f32
         self.np_fp = np.float64 if precision == "float64" else np.float32
         h, w = cfg.thickness, cfg.width
         self.dx = dx = h / cfg.cells_across
@@ -75,45 +86,66 @@ class CoatingMPM:
         self.hp = hp = dx / ppc
         room = int(math.ceil(cfg.headroom * h / dx))  # free grid above and beside the layer for bulging
         self.nx = int(math.ceil(w / dx)) + GHOST + 4 + room
-        self.ny = int(math.ceil(h * (1.0 + cfg.headroom) / dx)) + GHOST + 4
+        nz = int(math.ceil(h * (1.0 + cfg.headroom) / dx)) + GHOST + 4
+        if d == 2:
+            self.ny, self.nz = nz, 0
+        else:
+            self.ny, self.nz = self.nx, nz
         ncol, nrow = int(round(w / hp)), int(round(h / hp))
         if cfg.side == Side.SLIP:  # a mirror plane must sit on a grid line
             ncol = max(ppc, ppc * int(round(ncol / ppc)))
         self.width = ncol * hp
         self.thickness = nrow * hp
-        ii, jj = np.meshgrid(np.arange(ncol), np.arange(nrow), indexing="ij")
-        x0 = np.stack([(ii.ravel() + 0.5) * hp, (jj.ravel() + 0.5) * hp], axis=1)
+        lattice = [np.arange(ncol)] * (d - 1) + [np.arange(nrow)]
+        idx = [a.ravel() for a in np.meshgrid(*lattice, indexing="ij")]
+        x0 = np.stack([(a + 0.5) * hp for a in idx], axis=1)
         n = self.n = len(x0)
-        vol0 = (x0[:, 0] if self.axisym else np.ones(n)) * hp * hp
         state = np.zeros(n, np.int32)
-        state[jj.ravel() == nrow - 1] |= K.TOP
-        state[ii.ravel() == ncol - 1] |= K.SIDEF
-        state[jj.ravel() == 0] |= K.BOTTOMF
+        state[idx[-1] == nrow - 1] |= K.TOP
+        state[idx[0] == ncol - 1] |= K.SIDEF
+        if d == 3:
+            state[idx[1] == ncol - 1] |= K.SIDEY
+        state[idx[-1] == 0] |= K.BOTTOMF
+        if d == 2:
+            vol0 = (x0[:, 0] if self.axisym else np.ones(n)) * hp * hp
+            radius = x0[:, 0]
+            order = {"kind": "quicksort"}
+        else:
+            vol0 = np.full(n, hp ** 3)
+            radius = np.hypot(x0[:, 0], x0[:, 1])
+            order = {"kind": "stable"}
         self.top_idx = np.flatnonzero(state & K.TOP).astype(np.int32)
-        self.top_idx = self.top_idx[np.argsort(x0[self.top_idx, 0])]
+        self.top_idx = self.top_idx[np.argsort(radius[self.top_idx], **order)]
         self.bottom_idx = np.flatnonzero(state & K.BOTTOMF).astype(np.int32)
-        self.bottom_idx = self.bottom_idx[np.argsort(x0[self.bottom_idx, 0])]
+        self.bottom_idx = self.bottom_idx[np.argsort(radius[self.bottom_idx], **order)]
         self.side_idx = np.flatnonzero(state & K.SIDEF).astype(np.int32)
+        self.top_xy0 = x0[self.top_idx, : d - 1]  # initial lattice of the top particles (3D maps)
         self.vol0_np = vol0
         self.mass_np = self.mat.density * vol0
 
-        def vec(k, m=None):
-            return ti.Matrix.ndarray(k, m, fp, shape=n) if m else ti.Vector.ndarray(k, fp, shape=n)
+        def vec(k, m=None, shape=n):
+            return ti.Matrix.ndarray(k, m, fp, shape=shape) if m else ti.Vector.ndarray(k, fp, shape=shape)
 
-        self.x, self.x0, self.v = vec(2), vec(2), vec(2)
-        self.C, self.F = vec(2, 2), vec(2, 2)
-        self.be, self.tau = vec(4), vec(4)
+        self.x, self.x0, self.v = vec(d), vec(d), vec(d)
+        self.C, self.F = vec(d, d), vec(d, d)
+        # b_e and tau: 2D the 4-vector (xx, zz, xz, hoop), 3D the symmetric matrix
+        self.be, self.tau = (vec(4), vec(4)) if d == 2 else (vec(3, 3), vec(3, 3))
         self.J, self.ep, self.temp, self.vm, self.jbar = (ti.ndarray(fp, shape=n) for _ in range(5))
         self.vol0, self.mass = ti.ndarray(fp, shape=n), ti.ndarray(fp, shape=n)
-        self.visc = ti.ndarray(fp, shape=(n, 8))
+        self.nvisc = 8 if d == 2 else 18
+        self.visc = ti.ndarray(fp, shape=(n, self.nvisc))
         self.state = ti.ndarray(ti.i32, shape=n)
-        gshape = (self.nx, self.ny)
+        gshape = (self.nx, self.ny) if d == 2 else (self.nx, self.ny, self.nz)
         self.gm = ti.ndarray(fp, shape=gshape)
-        self.gv, self.gd, self.gj = (ti.Vector.ndarray(2, fp, shape=gshape) for _ in range(3))
+        self.gv, self.gd = vec(d, shape=gshape), vec(d, shape=gshape)
+        self.gj = vec(2, shape=gshape)
         self.vmax = ti.ndarray(fp, shape=1)
         self.tab_dr = hp / 2.0
-        self.ntab = int(math.ceil((self.width + 4 * dx) / self.tab_dr)) + 2
+        reach = self.width if d == 2 else math.sqrt(2.0) * self.width  # farthest top radius
+        self.ntab = int(math.ceil((reach + 4 * dx) / self.tab_dr)) + 2
         self.ptab = ti.ndarray(fp, shape=self.ntab)
+        self.nmap = int(math.ceil((self.width + 4 * dx) / self.tab_dr)) + 2 if d == 3 else 1
+        self.pmap = ti.ndarray(fp, shape=(self.nmap, self.nmap))  # (x, y) wall map, 3D only
         self.top_out = ti.Vector.ndarray(4, fp, shape=len(self.top_idx))
         self.top_dev = ti.ndarray(ti.i32, shape=len(self.top_idx))
         self.top_dev.from_numpy(self.top_idx)
@@ -154,7 +186,7 @@ class CoatingMPM:
         prm[K.WALL_MU] = cfg.wall_friction
         ipm = np.zeros(K.N_INT, np.int32)
         ipm[[K.GOFF, K.AXISYM, K.MODEL, K.FBAR]] = [GHOST, int(self.axisym), _MODEL[m.model], int(cfg.fbar)]
-        ipm[[K.BOTTOM, K.SIDE, K.NX, K.NY]] = [_BOTTOM[cfg.bottom], _SIDE[cfg.side], self.nx, self.ny]
+        ipm[[K.BOTTOM, K.SIDE, K.NX, K.NY, K.NZ]] = [_BOTTOM[cfg.bottom], _SIDE[cfg.side], self.nx, self.ny, self.nz]
         ipm[K.NTAB] = self.ntab
         ipm[K.SIDE_NODE] = GHOST + int(round(self.width / self.dx))
         self.prm.from_numpy(prm.astype(self.np_fp))
@@ -162,15 +194,17 @@ class CoatingMPM:
         self.prm_np, self.ipm_np = prm, ipm
 
     def _init_particles(self, x0, vol0, state) -> None:
-        n, f = self.n, self.np_fp
-        eye = np.tile(np.eye(2), (n, 1, 1))
-        v0 = np.asarray(self.cfg.initial_velocity, float)
+        n, f, d = self.n, self.np_fp, self.dim
+        eye = np.tile(np.eye(d), (n, 1, 1))
+        vx, vz = (float(c) for c in self.cfg.initial_velocity)
+        v0 = np.array([vx, vz] if d == 2 else [vx, 0.0, vz])
+        be = np.tile([1.0, 1.0, 0.0, 1.0], (n, 1)) if d == 2 else eye
         self.load_state_dict({
-            "x": x0, "x0": x0, "v": np.tile(v0, (n, 1)), "C": np.zeros((n, 2, 2)), "F": eye,
-            "be": np.tile([1.0, 1.0, 0.0, 1.0], (n, 1)), "J": np.ones(n), "ep": np.zeros(n),
-            "temp": np.full(n, self.mat.initial_temperature), "visc": np.zeros((n, 8)),
-            "tau": np.zeros((n, 4)), "vm": np.zeros(n), "jbar": np.ones(n), "state": state,
-            "substeps": np.array(0), "pscale": np.array(0.0), "vmax": np.array(float(np.linalg.norm(v0))),
+            "x": x0, "x0": x0, "v": np.tile(v0, (n, 1)), "C": np.zeros((n, d, d)), "F": eye, "be": be,
+            "J": np.ones(n), "ep": np.zeros(n), "temp": np.full(n, self.mat.initial_temperature),
+            "visc": np.zeros((n, self.nvisc)), "tau": np.zeros_like(be), "vm": np.zeros(n), "jbar": np.ones(n),
+            "state": state, "substeps": np.array(0), "pscale": np.array(0.0),
+            "vmax": np.array(float(np.linalg.norm(v0))),
         })
         self.vol0.from_numpy(vol0.astype(f))
         self.mass.from_numpy(self.mass_np.astype(f))
@@ -182,13 +216,46 @@ class CoatingMPM:
         r = np.arange(self.ntab) * self.tab_dr
         self.ptab.from_numpy(spatial_shape(ld.spatial, r / ld.radius).astype(self.np_fp))
         self.fluid_load = False
+        self._set_map_flag(False)
 
     def set_pressure_profile(self, r: np.ndarray, p: np.ndarray) -> None:
-        """Load p(r) [Pa] (linear interpolation, constant beyond the last point) on the top."""
+        """Load p(r) [Pa] (linear interpolation, constant beyond the last point) on the top
+        (r = x in plane strain, the radius in r-z and 3D)."""
         rt = np.arange(self.ntab) * self.tab_dr
         self.ptab.from_numpy(np.interp(rt, np.asarray(r, float), np.asarray(p, float)).astype(self.np_fp))
         self.pscale = 1.0
         self.fluid_load = True
+        self._set_map_flag(False)
+
+    def _set_map_flag(self, on: bool) -> None:
+        if self.dim == 3 and int(self.ipm_np[K.MAP2D]) != int(on):
+            self.ipm_np[K.MAP2D] = int(on)
+            self.ipm.from_numpy(self.ipm_np)
+
+    def set_pressure_map(self, x: np.ndarray, y: np.ndarray, p: np.ndarray) -> None:
+        """Load the wall pressure p[i, j] at (x[i], y[j]) [Pa] (rectilinear, increasing); 3D only.
+
+        The quarter domain sees the map at (|x|, |y|); where the fluid wall covers
+        several quadrants their values are averaged (the layer is mirror-symmetric).
+        Outside the map the nearest edge value is used.
+        """
+        if self.dim != 3:
+            raise ValueError("set_pressure_map: the (x, y) wall map is for the 3D layer; 2D takes set_pressure_profile")
+        x, y, p = np.asarray(x, float), np.asarray(y, float), np.asarray(p, float)
+        f = RegularGridInterpolator((x, y), p, bounds_error=False, fill_value=None)
+        g = np.arange(self.nmap) * self.tab_dr
+        gx, gy = np.meshgrid(np.clip(g, x.min(), x.max()), np.clip(g, y.min(), y.max()), indexing="ij")
+        acc, cnt = np.zeros_like(gx), 0
+        for sx in (1.0, -1.0):
+            for sy in (1.0, -1.0):
+                px, py = sx * gx, sy * gy
+                if (sx < 0 and x.min() >= 0) or (sy < 0 and y.min() >= 0):
+                    continue
+                acc += f(np.stack([np.clip(px, x.min(), x.max()), np.clip(py, y.min(), y.max())], axis=-1))
+                cnt += 1
+        self.pmap.from_numpy((acc / cnt).astype(self.np_fp))
+        self.pscale, self.fluid_load = 1.0, True
+        self._set_map_flag(True)
 
     def synthetic_scale(self, t: float) -> float:
         ld = self.cfg.load
@@ -201,32 +268,36 @@ class CoatingMPM:
 
     def substep(self, dt: float, pscale: float) -> None:
         """One MPM step of length dt with the pressure table scaled by pscale."""
-        k = K
-        k.clear_grid(self.gm, self.gv, self.gd, self.gj)
-        k.p2g(self.x, self.x0, self.v, self.C, self.F, self.tau, self.vol0, self.mass, self.state, self.ptab,
-              self.gm, self.gv, self.gd, self.prm, self.ipm, dt, pscale)
-        k.fold_axis(self.gm, self.gv, self.gd, self.ipm)
+        d, ax, un = self.dim, self.axisym, self._unroll
+        K.clear_grid(self.gm, self.gv, self.gd, self.gj, d)
+        K.p2g(self.x, self.x0, self.v, self.C, self.F, self.tau, self.vol0, self.mass, self.state, self.ptab,
+              self.pmap, self.gm, self.gv, self.gd, self.prm, self.ipm, dt, pscale, d, ax, un)
+        for axis in range(d - 1):  # symmetry planes x = 0 (y = 0), then slip outer sides
+            K.fold(self.gm, self.gv, self.gd, self.ipm, axis, d)
+            if self.cfg.side == Side.SLIP:
+                K.fold_side(self.gm, self.gv, self.gd, self.ipm, axis, d)
         if self._mirror_bottom:
-            k.fold_substrate(self.gm, self.gv, self.gd, self.ipm)
-        k.grid_update(self.gm, self.gv, self.gd, self.prm, self.ipm, dt)
-        k.g2p(self.x, self.x0, self.v, self.C, self.F, self.be, self.J, self.state, self.gv,
-              self.prm, self.ipm, self.vmax, dt)
+            K.fold(self.gm, self.gv, self.gd, self.ipm, d - 1, d)
+        K.grid_update(self.gm, self.gv, self.gd, self.prm, self.ipm, dt, d)
+        K.g2p(self.x, self.x0, self.v, self.C, self.F, self.be, self.J, self.state, self.gv,
+              self.prm, self.ipm, self.vmax, dt, d, ax, un)
         if self.cfg.fbar:
-            k.jbar_p2g(self.x, self.mass, self.J, self.state, self.gj, self.prm, self.ipm)
-        k.stress_update(self.x, self.C, self.be, self.J, self.ep, self.temp, self.visc, self.tau, self.vm,
-                        self.jbar, self.state, self.gj, self.prm, self.ipm, dt)
+            K.jbar_p2g(self.x, self.mass, self.J, self.state, self.gj, self.prm, self.ipm, d)
+        K.stress_update(self.x, self.C, self.be, self.J, self.ep, self.temp, self.visc, self.tau, self.vm,
+                        self.jbar, self.state, self.gj, self.prm, self.ipm, dt, d)
         self.substeps += 1
 
     def drive_affine(self, vel_grad: np.ndarray, dt: float) -> None:
         """Impose the grid velocity v = L x and update particles and stresses (no momentum
         solve): a homogeneous-deformation driver for constitutive verification."""
-        L = self.ti.ndarray(self.ti.f64 if self.np_fp == np.float64 else self.ti.f32, shape=(2, 2))
+        L = self.ti.ndarray(self._fp, shape=(self.dim, self.dim))
         L.from_numpy(np.asarray(vel_grad, self.np_fp))
-        K.set_affine_grid(self.gv, self.prm, self.ipm, L)
+        d, ax, un = self.dim, self.axisym, self._unroll
+        K.set_affine_grid(self.gv, self.prm, self.ipm, L, d)
         K.g2p(self.x, self.x0, self.v, self.C, self.F, self.be, self.J, self.state, self.gv,
-              self.prm, self.ipm, self.vmax, dt)
+              self.prm, self.ipm, self.vmax, dt, d, ax, un)
         K.stress_update(self.x, self.C, self.be, self.J, self.ep, self.temp, self.visc, self.tau, self.vm,
-                        self.jbar, self.state, self.gj, self.prm, self.ipm, dt)
+                        self.jbar, self.state, self.gj, self.prm, self.ipm, dt, d)
 
     def advance(self, t: float, dt: float) -> int:
         """Sub-cycle from t to t + dt at the MPM's own CFL; returns the sub-step count."""
@@ -245,9 +316,20 @@ class CoatingMPM:
 
     # ------------------------------------------------------------ queries
     def top_surface(self) -> np.ndarray:
-        """(n_top, 4): x, z, v_x, v_z of the top-surface particles, sorted by initial x."""
-        K.gather(self.top_dev, self.x, self.v, self.top_out)
+        """(n_top, 4): r, z, v_r, v_z of the top-surface particles, sorted by initial r
+        (r = x in plane strain)."""
+        K.gather(self.top_dev, self.x, self.v, self.top_out, self.dim)
         return self.top_out.to_numpy().astype(float)
+
+    def surface_velocity_map(self, x: np.ndarray, y: np.ndarray) -> np.ndarray:
+        """Top normal velocity v_z [m/s] on the (x, y) grid, from the top particles' lattice (3D)."""
+        vz = self.top_surface()[:, 3]
+        ux, uy = np.unique(self.top_xy0[:, 0]), np.unique(self.top_xy0[:, 1])
+        grid = np.zeros((len(ux), len(uy)))
+        grid[np.searchsorted(ux, self.top_xy0[:, 0]), np.searchsorted(uy, self.top_xy0[:, 1])] = vz
+        f = RegularGridInterpolator((ux, uy), grid, bounds_error=False, fill_value=None)
+        gx, gy = np.meshgrid(np.abs(np.asarray(x, float)), np.abs(np.asarray(y, float)), indexing="ij")
+        return f(np.stack([np.clip(gx, ux[0], ux[-1]), np.clip(gy, uy[0], uy[-1])], axis=-1))
 
     def pit_depth(self) -> float:
         """Downward displacement of the top surface at the centre [m] (positive = pit)."""
@@ -261,45 +343,56 @@ class CoatingMPM:
         d["pressure"] = -self.mat.bulk_modulus * np.log(d["jbar"]) / d["jbar"]
         return d
 
+    @property
+    def total_factor(self) -> float:
+        """Stored (per radian / per metre / quarter) to reported totals: 2 pi in r-z, 1 planar, 4 in 3D."""
+        return 2.0 * math.pi if self.axisym else (4.0 if self.dim == 3 else 1.0)
+
     def removed(self) -> tuple[float, float]:
-        """Detached mass [kg] and volume [m^3] (axisymmetric: whole ring; planar: per metre)."""
+        """Detached mass [kg] and volume [m^3] (axisymmetric: whole ring; planar: per metre;
+        3D: the whole layer, 4 x the quarter)."""
         failed = (self.state.to_numpy() & K.FAILED) != 0
-        f = 2.0 * math.pi if self.axisym else 1.0
+        f = self.total_factor
         return f * float(self.mass_np[failed].sum()), f * float(self.vol0_np[failed].sum())
 
     def energies(self) -> tuple[float, float]:
-        """Kinetic and Hencky strain energy (elastic part, J_bar volumetric) [J per radian or per m]."""
+        """Kinetic and Hencky strain energy (elastic part, J_bar volumetric) [J per radian, per m,
+        or of the 3D quarter domain]."""
         v = self.v.to_numpy().astype(float)
         be = self.be.to_numpy().astype(float)
         jb = self.jbar.to_numpy().astype(float)
         live = (self.state.to_numpy() & K.FAILED) == 0
         kin = 0.5 * np.sum(self.mass_np[live] * np.sum(v[live] ** 2, axis=1))
-        mean, half = 0.5 * (be[:, 0] + be[:, 1]), 0.5 * (be[:, 0] - be[:, 1])
-        rad = np.sqrt(half ** 2 + be[:, 2] ** 2)
-        e = 0.5 * np.log(np.stack([mean + rad, mean - rad, be[:, 3]], axis=1))
+        if self.dim == 2:
+            mean, half = 0.5 * (be[:, 0] + be[:, 1]), 0.5 * (be[:, 0] - be[:, 1])
+            rad = np.sqrt(half ** 2 + be[:, 2] ** 2)
+            e = 0.5 * np.log(np.stack([mean + rad, mean - rad, be[:, 3]], axis=1))
+        else:
+            e = 0.5 * np.log(np.linalg.eigvalsh(be))
         d = e - e.sum(axis=1, keepdims=True) / 3.0
         g = self.prm_np[K.SHEAR]
         psi = 0.5 * self.mat.bulk_modulus * np.log(jb) ** 2 + g * np.sum(d * d, axis=1)
         return float(kin), float(np.sum(self.vol0_np[live] * psi[live]))
 
     def heat(self) -> float:
-        """Heat added by plastic work, sum m c (T - T0) [J per radian or per m]."""
+        """Heat added by plastic work, sum m c (T - T0) [J per radian, per m or of the quarter]."""
         t = self.temp.to_numpy().astype(float)
         return float(np.sum(self.mass_np * self.mat.specific_heat * (t - self.mat.initial_temperature)))
 
     def body_shape(self) -> tuple[float, float]:
         """Length along the axis and largest half-width of the body [m].
 
-        Length: from the bottom face to the top face on the axis (x = 0 column),
-        each face taken half a particle spacing beyond its particle centre, that
-        half spacing stretched by the particle's F_zz.  Half-width: the largest
-        x + hp/2 F_xx over the outer-side particles (the mushroom of a Taylor bar).
+        Length: from the bottom face to the top face on the axis (the x = 0 (y = 0)
+        column), each face taken half a particle spacing beyond its particle centre,
+        that half spacing stretched by the particle's F_zz.  Half-width: the largest
+        x + hp/2 F_xx over the outer-side (x = W) particles (the mushroom of a Taylor bar).
         """
         x = self.x.to_numpy().astype(float)
         F = self.F.to_numpy().astype(float)
         top, bot = self.top_idx[0], self.bottom_idx[0]
         h = 0.5 * self.hp
-        length = (x[top, 1] + h * F[top, 1, 1]) - (x[bot, 1] - h * F[bot, 1, 1])
+        z = self.dim - 1
+        length = (x[top, z] + h * F[top, z, z]) - (x[bot, z] - h * F[bot, z, z])
         s = self.side_idx
         half_width = float(np.max(x[s, 0] + h * F[s, 0, 0]))
         return float(length), half_width
@@ -312,6 +405,9 @@ class CoatingMPM:
         d["ptab"] = self.ptab.to_numpy()
         d["fluid_load"] = np.array(int(self.fluid_load))
         d["vmax"] = np.array(max(self._vmax_host, float(self.vmax.to_numpy()[0])))
+        if self.dim == 3:
+            d["pmap"] = self.pmap.to_numpy()
+            d["map2d"] = np.array(int(self.ipm_np[K.MAP2D]))
         return d
 
     def load_state_dict(self, d: dict[str, np.ndarray]) -> None:
@@ -325,3 +421,6 @@ class CoatingMPM:
             self.fluid_load = bool(int(d["fluid_load"]))
         vm = float(d.get("vmax", 0.0))
         self.vmax.from_numpy(np.array([vm], self.np_fp))
+        if "pmap" in d and self.dim == 3:
+            self.pmap.from_numpy(np.asarray(d["pmap"]).astype(self.np_fp))
+            self._set_map_flag(bool(int(d["map2d"])))

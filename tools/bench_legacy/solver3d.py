@@ -14,12 +14,12 @@ import numpy as np
 import taichi as ti  # importing Taichi (and the kernels) does not init it: init_taichi below does
 from scipy.interpolate import RegularGridInterpolator
 
-import gpucav.kernels.coating.mpm2d as K
-import gpucav.kernels.coating.mpm3d as K3
+from . import mpm2d as K
+from . import mpm3d as K3
 
-from ..device import init_taichi
-from .materials import resolve
-from .options import Bottom, CoatingConfig, Side
+from gpucav.device import init_taichi
+from gpucav.coating.materials import resolve
+from gpucav.coating.options import Bottom, CoatingConfig, Side
 from .solver import GHOST, CoatingMPM
 
 
