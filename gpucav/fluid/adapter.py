@@ -11,7 +11,8 @@ from ..io.plots import figure, save_figure
 from .boundaries import p_inf
 from .handoff import HandoffReport, first_impact_peak, gas_reference_density, handoff_conserved, material_roles
 from .options import SIDES, Boundary, wall_side
-from .probes import WallMaps, probe_cells
+from .probes import WallMaps, WallShearMaps, probe_cells
+from .jetstats import jet_plots, jet_report, near_wall_radial_velocity, wall_history_row
 from .reports import bubble_comparison, riemann_1d
 from .solver import FluidSolver
 
@@ -45,6 +46,14 @@ class FluidModule:
                                         if self.cfg.boundaries.kind(s) == Boundary.SYMMETRY)
         if self.wall is not None:
             self.wall.accumulate(0.0)
+        self.wall_history: list = []  # report 'jet': (t, wall-shear row, u_r at r = 2 D) at each sample
+        self.mean_u, self.mean_count = None, 0  # sum of the sampled velocity fields after probes.average_after
+        self.shear = WallShearMaps(self.solver, side) if self.cfg.probes.wall_shear else None
+        if self.shear is not None:
+            self.shear.accumulate(0.0)
+            self.shear_probes = [self.shear.face_index(pt) for pt in self.cfg.probes.points]
+            self.units.update({"fluid_tau_wall_max": "Pa"})
+            self.units.update({f"fluid_tau_wall_probe{i}": "Pa" for i in range(len(self.shear_probes))})
 
     # ------------------------------------------------------- BEM hand-off
     def start_from_bem(self, state: HandoffState, t: float) -> None:
@@ -84,6 +93,8 @@ class FluidModule:
             self.wall.accumulate(dt)
             if self.handoff_report is not None:  # every-step axis wall pressure of the linked phase
                 self.wall_axis_history.append((self.state.t, float(self.wall.p.numpy().reshape(-1)[0])))
+        if self.shear is not None:
+            self.shear.accumulate(dt)
         if self.state.step % self.cfg.check_every == 0:
             bad = self.solver.find_bad_cell(self.state.q)
             if bad is not None:
@@ -133,12 +144,24 @@ class FluidModule:
 
     def sample(self, t: float) -> dict[str, float]:
         pr = self.primitives()
+        after = self.cfg.probes.average_after
+        if after is not None and t >= after:  # report 'jet': mean velocity over the samples after average_after
+            self.mean_u = pr["u"].copy() if self.mean_u is None else self.mean_u + pr["u"]
+            self.mean_count += 1
+        if self.cfg.report.value == "jet" and self.shear is not None:  # fig. 10: tau_w(r, t) and u_r near the wall
+            self.wall_history.append((t, wall_history_row(self), near_wall_radial_velocity(self)))
         out = {"fluid_p_max": float(pr["p"].max()), "fluid_gas_volume": self.gas_volume(),
                "fluid_R_eq": self.equivalent_radius()}
         for i, (k, j, ii) in enumerate(self.probes):
             out[f"fluid_p_probe{i}"] = float(pr["p"][k, j, ii])
         if self.wall is not None:
             out["fluid_p_wall_center"] = float(self.wall.p.numpy().reshape(-1)[0])
+        if self.shear is not None:
+            tau_abs = self.shear.abs.numpy()
+            out["fluid_tau_wall_max"] = float(tau_abs.max())
+            tau0 = self.shear.tau[0].numpy() if self.cfg.dim == 2 else tau_abs  # 2D: signed, 3D: |tau|
+            for i, (a, b) in enumerate(self.shear_probes):
+                out[f"fluid_tau_wall_probe{i}"] = float(tau0[a, b])
         return out
 
     def summary(self, series: dict[str, np.ndarray]) -> dict[str, tuple[float, str]]:
@@ -188,8 +211,18 @@ class FluidModule:
                 p_imp, t_imp = first_impact_peak(th, ph)
                 out["impact_peak_wall_axis_pressure"] = (p_imp, "Pa")  # first local max >= half the peak
                 out["t_impact_peak_after_handoff"] = (t_imp - rep.t, "s")
+        if self.shear is not None:
+            m = self.shear.maps()
+            k = int(np.argmax(m["peak"]))
+            out["peak_wall_shear"] = (float(m["peak"].reshape(-1)[k]), "Pa")
+            if len(self.shear.coords) == 1:
+                out["r_peak_wall_shear"] = (float(self.shear.coords[0][k]), "m")  # where the peak map is largest
+            out["rms_wall_shear_max"] = (float(np.max(m["rms"])), "Pa")
+            out["wall_shear_final_max"] = (float(np.max(m["abs"])), "Pa")
         if self.cfg.report.value == "riemann_1d":
             out.update(riemann_1d(self))
+        if self.cfg.report.value == "jet":
+            out.update(jet_report(self))
         return out
 
     # --------------------------------------------------------- checkpoints
@@ -202,6 +235,14 @@ class FluidModule:
             d["handoff"] = np.array([r.t, r.bem_volume, r.gas_volume, r.p_bubble, r.rho_gas, r.jet_tip_velocity,
                                      r.exact_points, r.interpolated_points, r.seconds])
             d["wall_axis_history"] = np.asarray(self.wall_axis_history, dtype=np.float64).reshape(-1, 2)
+        if self.shear is not None:
+            d.update(self.shear.state_dict())
+        if self.mean_u is not None:
+            d["mean_u_sum"], d["mean_u_count"] = self.mean_u.copy(), np.array(self.mean_count)
+        if self.wall_history:
+            d["jet_history_t"] = np.array([h[0] for h in self.wall_history])
+            d["jet_history_tau"] = np.array([h[1] for h in self.wall_history])
+            d["jet_history_ur"] = np.array([h[2] for h in self.wall_history])
         if self.wall is not None:
             d.update({f"wall_{k}": v.copy() for k, v in
                       (("peak", self.wall.peak.numpy()), ("impulse", self.wall.impulse.numpy()), ("p", self.wall.p.numpy()))})
@@ -218,6 +259,13 @@ class FluidModule:
             self.wall.p.assign(d["wall_p"])
         self.solver.update_primitives(self.state.q, self.state.t)
         self._prim = None
+        if self.shear is not None:
+            self.shear.load_state_dict(d)
+        if "jet_history_t" in d:
+            self.wall_history = [(float(t), np.asarray(r), float(u)) for t, r, u in
+                                 zip(d["jet_history_t"], d["jet_history_tau"], d["jet_history_ur"])]
+        if "mean_u_sum" in d:
+            self.mean_u, self.mean_count = np.asarray(d["mean_u_sum"]).copy(), int(d["mean_u_count"])
         if "handoff" in d:
             h = np.asarray(d["handoff"], dtype=float)
             self.handoff_report = HandoffReport(*h[:6], int(h[6]), int(h[7]), float(h[8]))
@@ -257,6 +305,8 @@ class FluidModule:
             ax.set_xlabel(f"t - t_handoff [ns] (t_handoff = {th[0] * 1e6:.4f} us)")
             ax.set_ylabel("wall pressure on the axis [MPa]")
             out.append(save_figure(fig, out_dir / "fluid_wall_axis_pressure.png"))
+        if self.cfg.report.value == "jet":
+            out += jet_plots(self, out_dir, series)
         if self.wall is not None and len(self.wall.coords) == 1:
             maps = self.wall.maps()
             fig, ax = figure()
@@ -280,7 +330,31 @@ class FluidModule:
             grid.cell_data[f"alpha_{n}"] = pr["alpha"][m].ravel()
         for d in range(g.dim):
             grid.cell_data[f"u{'xyz'[d]}"] = pr["u"][d].ravel()
-        return {"fluid": grid}
+        out = {"fluid": grid}
+        if g.dim > 1:
+            ux, uy = pr["u"][0], pr["u"][1]
+            x, y = g.centers(0), g.centers(1)
+            # vorticity about the third axis (2D / r-z: omega_theta = du_r/dz - du_z/dr; 3D: the z component)
+            grid.cell_data["vorticity_z"] = (np.gradient(uy, x, axis=2) - np.gradient(ux, y, axis=1)).ravel()
+        if self.shear is not None:
+            out["fluid_wall"] = self._wall_dataset(pv)
+        return out
+
+    def _wall_dataset(self, pv):
+        """The mapped wall face as a one-cell-thick grid: pressure, peak, impulse and the wall-shear maps."""
+        g = self.solver.grid
+        ax, hi = self.shear.axis, self.shear.hi
+        f = [g.faces[a] if a < g.dim else np.array([0.0, g.min_spacing()]) for a in range(3)]
+        x0 = g.faces[ax][-1 if hi else 0]
+        f[ax] = np.array([x0, x0 + (1 if hi else -1) * 1e-3 * g.min_spacing()])
+        f[ax].sort()
+        grid = pv.RectilinearGrid(*f)
+        maps = {f"tau_wall_{k}": v for k, v in self.shear.maps().items()}
+        if self.wall is not None:
+            maps.update({f"wall_{k}": v for k, v in self.wall.maps().items()})
+        for k, v in maps.items():
+            grid.cell_data[k] = np.asarray(v, dtype=np.float64).ravel()
+        return grid
 
 
 def make_module(case, device) -> FluidModule:

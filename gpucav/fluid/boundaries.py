@@ -8,12 +8,14 @@ import warp as wp
 from scipy.interpolate import RegularGridInterpolator
 
 from ..driving import driving_pressure
-from .options import SIDES, Boundary, Profile
+from ..kernels.fluid import jet_kernels_for
+from ..verification.homann import homann_pressure
+from .options import SIDES, Boundary, FarFieldPressure, Profile, wall_side
 
 KIND_CODES = {Boundary.EXTRAPOLATION: 0, Boundary.WALL: 1, Boundary.SYMMETRY: 1, Boundary.AXIS: 1,
               Boundary.PERIODIC: 2, Boundary.FAR_FIELD: 3, Boundary.INFLOW: 4,
-              Boundary.NO_SLIP_WALL: 5}
-PROFILE_CODES = {Profile.UNIFORM: 0, Profile.PARABOLIC: 1, Profile.TOP_HAT: 2}
+              Boundary.NO_SLIP_WALL: 5, Boundary.NOZZLE: 6}  # 6: kernels/fluid/jet.py, not fill_halo
+PROFILE_CODES = {Profile.UNIFORM: 0, Profile.PARABOLIC: 1, Profile.TOP_HAT: 2, Profile.TANH: 3}
 
 
 def p_inf(driving, t: float) -> float:
@@ -56,6 +58,66 @@ class Boundaries:
                 self.ff_rate[name] = wp.zeros(self.transverse_shape(ax), dtype=real, device=dev)
         self._unused = wp.zeros((1, 1), dtype=real, device=dev)
         self.memory_time: float | None = None  # time of the accepted state the rates were taken from
+        # far-field target pressure offsets p_target - p_inf(t) per face (Homann's outer flow); none: uniform p_inf
+        self.p_offset = {}
+        if cfg.far_field_pressure == FarFieldPressure.HOMANN:
+            self.p_offset = self._homann_offsets(cfg, inflow_prims)
+        self._nozzle_setup(cfg)
+        self.quadratic_no_slip = bool(cfg.no_slip_second_order)
+        if self.quadratic_no_slip:
+            self.kj = jet_kernels_for(real)
+
+    # ------------------------------------------------------------ nozzle / outer flow
+    def _nozzle_setup(self, cfg) -> None:
+        """Resolved nozzle parameters (kernels/fluid/jet.py): centre, theta, strain, disturbance modes."""
+        sv, real = self.solver, self.solver.real
+        nz = cfg.nozzle
+        self.nozzle_sides = [name for _a, _s, name, kind, _c in self.sides if kind == Boundary.NOZZLE]
+        if not self.nozzle_sides:
+            return
+        self.kj = jet_kernels_for(real)
+        c = [float(x) for x in nz.center] + [0.0, 0.0]
+        self.nozzle_center = (real(c[0]), real(c[1]))
+        self.nozzle_theta = real(nz.theta if nz.theta > 0 else 1.0)
+        R = cfg.inflow_radius
+        U = abs(cfg.inflow_speed)
+        omega = 2.0 * math.pi * nz.strouhal * U / (2.0 * R) if math.isfinite(R) and R > 0 else 0.0
+        self.nozzle_long = (real(nz.longitudinal), real(omega))
+        rng = np.random.default_rng(nz.seed)
+        nmodes = nz.modes if (nz.azimuthal > 0 and sv.grid.dim == 3) else 0
+        rows = [(m, rng.uniform(0, 2 * math.pi), omega * (1.0 + 0.25 * rng.uniform(-1, 1)), rng.uniform(0, 2 * math.pi))
+                for m in range(1, nmodes + 1)]
+        self.nozzle_modes = wp.array(np.array(rows or [(0.0, 0.0, 0.0, 0.0)], dtype=sv.np_real).reshape(-1, 4),
+                                     dtype=real, device=sv.device)
+        self.nozzle_nmodes = nmodes
+        self.nozzle_az = real(nz.azimuthal)
+        self.nozzle_strain = real(nz.strain)
+        self.nozzle_ramp = float(nz.ramp)
+
+    def _homann_offsets(self, cfg, inflow_prims: np.ndarray) -> dict:
+        """Per far-field face: Homann's exact pressure minus p0 (gpucav.verification.homann), wall = wall side."""
+        sv = self.solver
+        g = sv.grid
+        ws = wall_side(sv.cfg)
+        wax, whi = divmod(SIDES.index(ws), 2)
+        z_wall = g.faces[wax][-1 if whi else 0]
+        n = sv.nmat
+        m = cfg.inflow_state.material
+        rho = float(inflow_prims[n + m])
+        nu = float(sv.cfg.materials[m].viscosity) / rho
+        a = float(cfg.nozzle.strain)
+        out = {}
+        for ax, s, name, kind, _code in self.sides:
+            if kind != Boundary.FAR_FIELD:
+                continue
+            # face centres: the side's own coordinate fixed, the transverse ones at the interior centres
+            coords = [g.centers(b) for b in range(g.dim)]
+            coords[ax] = np.array([g.faces[ax][-1 if s else 0]])
+            rr, zz = np.meshgrid(coords[0], coords[1], indexing="ij")
+            dp = homann_pressure(rr, np.abs(zz - z_wall), a, nu, rho).reshape(-1)
+            out[name] = wp.array(dp.reshape(self.transverse_shape(ax)).astype(sv.np_real), dtype=sv.real,
+                                 device=sv.device)
+        return out
 
     def set_wall_velocity(self, side: str, v, coords=None) -> None:
         """Moving-wall (piston) velocity of one wall side [m/s], positive towards the fluid (into the domain).
@@ -116,10 +178,12 @@ class Boundaries:
             store = last is None or t >= last
             for ax, s, name, _kind, _code in self.sides:
                 if name in self.ff_memory:
+                    off = self.p_offset.get(name)
                     wp.launch(k.advance_far_field, dim=self.transverse_shape(ax), device=sv.device,
                               inputs=[sv.mat, sv.nmat, g.dim, ax, s, g.halo, g.cells[ax], *g.halos, pinf,
                                       sv.real(dt_mem), 1 if store else 0, sv.real(self.geom), *self.origin,
-                                      *sv.faces, *sv.centers, w],
+                                      *sv.faces, *sv.centers, w, 0 if off is None else 1,
+                                      self._unused if off is None else off],
                               outputs=[self.ff_memory[name], self.ff_rate[name]])
             if store:
                 self.memory_time = t
@@ -127,12 +191,31 @@ class Boundaries:
         for ax, s, name, _kind, code in self.sides:
             dims = list(g.interior_shape)
             dims[2 - ax] = g.halo
+            if code == KIND_CODES[Boundary.NOZZLE]:
+                kj = self.kj
+                ramp = self.nozzle_ramp
+                speed = self.inflow_speed if ramp <= 0 or t >= ramp else \
+                    sv.real(float(self.inflow_speed) * math.sin(0.5 * math.pi * max(t, 0.0) / ramp) ** 2)
+                wp.launch(kj.fill_nozzle_halo, dim=tuple(dims), device=sv.device,
+                          inputs=[sv.nmat, g.dim, ax, s, g.halo, g.cells[ax], *g.halos, self.inflow,
+                                  speed, self.profile, self.radius, self.nozzle_theta, *self.nozzle_center,
+                                  self.nozzle_strain, sv.real(t), *self.nozzle_long, self.nozzle_az,
+                                  self.nozzle_nmodes, self.nozzle_modes, *sv.centers],
+                          outputs=[w])
+                continue
+            off = self.p_offset.get(name)
             wp.launch(k.fill_halo, dim=tuple(dims), device=sv.device,
                       inputs=[sv.mat, sv.nmat, g.dim, ax, s, code, g.halo, g.cells[ax], *g.halos, pinf,
                               self.inflow, self.inflow_speed, self.profile, self.radius,
                               *sv.centers, self.wall_v[name], *sv.faces, geom, *self.origin,
-                              self.ff_memory.get(name, self._unused)],
+                              self.ff_memory.get(name, self._unused), 0 if off is None else 1,
+                              self._unused if off is None else off],
                       outputs=[w])
+        if self.quadratic_no_slip:
+            for ax, s, name, kind, _code in self.sides:
+                if kind == Boundary.NO_SLIP_WALL:
+                    wp.launch(self.kj.no_slip_quadratic_ghost, dim=self.transverse_shape(ax), device=sv.device,
+                              inputs=[sv.nmat, g.dim, ax, s, g.halo, g.cells[ax], *g.halos], outputs=[w])
 
     def reset_memory(self) -> None:
         """Zero the far-field memory V (a new trajectory whose earlier history is unknown)."""

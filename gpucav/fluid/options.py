@@ -56,12 +56,25 @@ class Boundary(str, enum.Enum):
     PERIODIC = "periodic"
     FAR_FIELD = "far_field"  # non-reflecting characteristic boundary at p_inf(t) = Case.driving
     INFLOW = "inflow"  # prescribed velocity profile, material and density; pressure extrapolated
+    # round orifice in a no-slip plate: the face velocity is prescribed (BoundaryConfig.inflow_* and .nozzle;
+    # 0 outside the orifice = the plate), ghost = 2 u_face - u_inner (kernels/fluid/jet.py)
+    NOZZLE = "nozzle"
 
 
 class Profile(str, enum.Enum):
     UNIFORM = "uniform"
     PARABOLIC = "parabolic"  # u = u_max (1 - (s/radius)^2) inside radius, 0 outside
     TOP_HAT = "top_hat"  # u = u_max inside radius, 0 outside
+    TANH = "tanh"  # u = u_max (1 - tanh((s - radius) / (2 theta))) / 2, momentum thickness theta (nozzle.theta)
+
+
+class FarFieldPressure(str, enum.Enum):
+    """Target pressure of the far-field sides."""
+
+    UNIFORM = "uniform"  # p_inf(t) (Case.driving)
+    # Homann's exact axisymmetric stagnation-point flow against the wall side (strain a = nozzle.strain,
+    # rho and nu of the inflow state): p_inf(t) - rho a^2 r^2 / 2 - 2 rho a nu (f^2 + f'), eta = n sqrt(a / nu)
+    HOMANN = "homann"
 
 
 class Report(str, enum.Enum):
@@ -69,6 +82,7 @@ class Report(str, enum.Enum):
 
     NONE = "none"
     RIEMANN_1D = "riemann_1d"  # 1D tube (background | first layer): p_star, u_star, L1_density_error, convergence_order
+    JET = "jet"  # nozzle jet (gpucav/fluid/jetstats.py): centreline decay, spreading, wall-jet profiles, wall shear
 
 
 AXIS_NAMES = ("x", "y", "z")
@@ -189,6 +203,33 @@ class InitialConfig:
 
 
 @dataclass(frozen=True)
+class NozzleConfig:
+    """Orifice of the NOZZLE sides (radius, peak speed, profile and inflow state: BoundaryConfig.inflow_*).
+
+    Disturbances (kernels/fluid/jet.py), deterministic for a given ``seed``: ``longitudinal`` pulses the
+    whole jet, u_n *= 1 + A sin(2 pi St U t / D); ``azimuthal`` (3D) adds modes m = 1..``modes`` in the shear
+    layer, cos(m phi + phase_m) sin(omega_m t + psi_m), random phases, frequencies St (1 +- 0.25) U / D.
+    """
+
+    center: tuple[float, ...] = ()  # orifice centre on the face, one coordinate per transverse axis in increasing axis order [m]; () = 0
+    theta: float = 0.0  # momentum thickness of the tanh profile [m]
+    strain: float = 0.0  # tangential outer-flow strain a [1/s]: face u_t = a (x_t - center_t) (Homann stagnation flow)
+    longitudinal: float = 0.0  # axial disturbance amplitude / inflow_speed [-]
+    azimuthal: float = 0.0  # azimuthal disturbance amplitude per mode / inflow_speed (3D only) [-]
+    modes: int = 4  # number of azimuthal modes m = 1..modes [-]
+    strouhal: float = 0.4  # disturbance frequency f D / inflow_speed, D = 2 inflow_radius [-]
+    seed: int = 0  # random phases / frequencies of the azimuthal modes [-]
+    ramp: float = 0.0  # start-up time: the face velocity grows as sin^2(pi t / (2 ramp)) over [0, ramp] [s] (0: impulsive)
+
+    def problems(self) -> list[str]:
+        p = [] if self.theta >= 0 else [f"theta: must be >= 0 m, got {self.theta}"]
+        p += [] if self.ramp >= 0 else [f"ramp: must be >= 0 s, got {self.ramp}"]
+        p += in_range(self.longitudinal, "longitudinal", 0.0, 0.5) + in_range(self.azimuthal, "azimuthal", 0.0, 0.5)
+        p += in_range(self.modes, "modes", 0, 32) + in_range(self.strouhal, "strouhal", 0.0, 10.0)
+        return p
+
+
+@dataclass(frozen=True)
 class BoundaryConfig:
     """Boundary kind of each grid side (unused sides of 1D/2D grids are ignored)."""
 
@@ -209,6 +250,12 @@ class BoundaryConfig:
     # (spherical in 3D / r-z, cylindrical in planar 2D; kernels/fluid/boundary.py): set it to the bubble
     # centre so that oblique outgoing waves and the incompressible near field pass out [m]
     far_field_origin: tuple[float, ...] | None = None
+    far_field_pressure: FarFieldPressure = FarFieldPressure.UNIFORM
+    # no_slip_wall ghosts: False = mirror (u_t -> -u_t: first-order viscous wall stress 2 mu u1 / dx); True =
+    # the first ghost layer from the quadratic through u = 0 on the wall (second order, kernels/fluid/jet.py;
+    # for a uniform spacing next to the wall)
+    no_slip_second_order: bool = False
+    nozzle: NozzleConfig = field(default_factory=NozzleConfig)
 
     def kind(self, side: str) -> Boundary:
         return getattr(self, side)
@@ -222,6 +269,10 @@ class ProbeConfig:
     wall_side: str | None = None  # one of SIDES with kind wall; None: first wall side found
     impulse_reference: float | None = None  # p_ref of the impulse map int (p - p_ref) dt [Pa]; None: driving.p0
     wall_pressure: WallPressure = WallPressure.FACE  # where the wall map samples the pressure
+    # wall-shear maps on the wall side (kernels/fluid/jet.py): tau_w every step, peak, RMS; probes: the wall
+    # faces under ``points``; series fluid_tau_wall_max, fluid_tau_wall_probe<i>
+    wall_shear: bool = False
+    average_after: float | None = None  # report 'jet': time-average the velocity over the samples after this [s]; None: final field
 
 
 @dataclass(frozen=True)
@@ -276,7 +327,7 @@ class FluidConfig:
         states += [(f"initial.layers[{i}].state", L.state) for i, L in enumerate(self.initial.layers)]
         states += [(f"initial.bubbles[{i}].state", b.state) for i, b in enumerate(self.initial.bubbles)]
         b = self.boundaries
-        if any(b.kind(side) == Boundary.INFLOW for side in SIDES[: 2 * d]):
+        if any(b.kind(side) in (Boundary.INFLOW, Boundary.NOZZLE) for side in SIDES[: 2 * d]):
             states += [("boundaries.inflow_state", b.inflow_state)]
         for name, s in states:
             if not 0 <= s.material < max(n, 1):
@@ -291,6 +342,10 @@ class FluidConfig:
         p += self._boundary_problems(d)
         if self.report == Report.RIEMANN_1D and (d != 1 or len(self.initial.layers) != 1):
             p.append("report: 'riemann_1d' needs a 1d grid with exactly one layer (the right state)")
+        if self.probes.wall_shear and (d < 2 or wall_side(self) is None):
+            p.append("probes.wall_shear: needs a 2d/3d grid with a wall side (probes.wall_side or a wall boundary)")
+        if self.report == Report.JET and not any(b.kind(s) == Boundary.NOZZLE for s in SIDES[: 2 * d]):
+            p.append("report: 'jet' needs a 'nozzle' side")
         if self.probes.wall_side is not None and self.probes.wall_side not in SIDES[: 2 * d]:
             p.append(f"probes.wall_side: must be one of {', '.join(SIDES[:2 * d])}, got {self.probes.wall_side!r}")
         return p
@@ -305,6 +360,28 @@ class FluidConfig:
             for side, kind in ((SIDES[2 * ax], lo), (SIDES[2 * ax + 1], hi)):
                 if kind == Boundary.AXIS and not (self.geometry == Geometry.AXISYMMETRIC and side == "x_lo"):
                     p.append(f"boundaries.{side}: 'axis' is only allowed on x_lo (r = 0) of a 2d_axisymmetric grid")
+        nozzles = [s for s in SIDES[: 2 * d] if b.kind(s) == Boundary.NOZZLE]
+        if b.inflow_profile == Profile.TANH and any(b.kind(s) == Boundary.INFLOW for s in SIDES[: 2 * d]):
+            p.append("boundaries.inflow_profile: 'tanh' is for 'nozzle' sides only (the 'inflow' kind has no theta)")
+        if nozzles:
+            if d < 2:
+                p.append("boundaries: a 'nozzle' side needs a 2d/3d grid")
+            if b.inflow_profile == Profile.TANH and not b.nozzle.theta > 0:
+                p.append("boundaries.nozzle.theta: the tanh profile needs a momentum thickness > 0 m")
+            if b.nozzle.center and len(b.nozzle.center) != d - 1:
+                p.append(f"boundaries.nozzle.center: need {d - 1} coordinates (the face's transverse axes), "
+                         f"got {len(b.nozzle.center)}")
+            if (b.nozzle.longitudinal > 0 or b.nozzle.azimuthal > 0) and not math.isfinite(b.inflow_radius):
+                p.append("boundaries.nozzle: disturbances need a finite inflow_radius (their frequency is St U / 2R)")
+        if b.far_field_pressure == FarFieldPressure.HOMANN:
+            ws = wall_side(self)
+            if self.geometry != Geometry.AXISYMMETRIC or ws not in ("y_lo", "y_hi"):
+                p.append("boundaries.far_field_pressure: 'homann' needs a 2d_axisymmetric grid with its wall on y_lo or y_hi")
+            if not b.nozzle.strain > 0:
+                p.append("boundaries.far_field_pressure: 'homann' needs nozzle.strain > 0 (the strain rate a)")
+            m = b.inflow_state.material
+            if 0 <= m < len(self.materials) and not self.materials[m].viscosity > 0:
+                p.append("boundaries.far_field_pressure: 'homann' needs a viscous inflow material")
         o = b.far_field_origin
         if o is not None:
             if d == 1:
@@ -344,5 +421,6 @@ def check_case(case) -> list[str]:
 
 
 __all__ = ["FluidConfig", "Geometry", "Riemann", "Limiter", "TimeScheme", "Boundary", "Profile", "AxisConfig",
+           "NozzleConfig", "FarFieldPressure",
            "MaterialConfig", "RegionState", "Layer", "Ellipsoid", "InitialConfig", "BoundaryConfig", "ProbeConfig",
            "SIDES", "AXIS_NAMES", "Report", "WallPressure", "wall_side", "check_case"]

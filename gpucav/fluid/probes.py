@@ -5,6 +5,7 @@ import numpy as np
 import warp as wp
 
 from ..contracts import WallLoad
+from ..kernels.fluid import jet_kernels_for
 from .options import SIDES, WallPressure, wall_side  # noqa: F401  (wall_side: moved to options.py, kept importable)
 
 
@@ -62,6 +63,65 @@ class WallMaps:
     def maps(self) -> dict[str, np.ndarray]:
         return {"p_wall": self._squeeze(self.p.numpy()), "peak": self._squeeze(self.peak.numpy()),
                 "impulse": self._squeeze(self.impulse.numpy())}
+
+
+class WallShearMaps:
+    """Wall-shear maps of one wall side (kernels/fluid/jet.py), updated after every fluid step.
+
+    ``tau`` [Pa]: the stress along each transverse axis of the wall (increasing axis order; one in 2D, where
+    it is signed: + along +axis, e.g. outward in r), from the second-order one-sided gradient of the first
+    two cells with the first cell's eq. 11 mixture viscosity; ``abs`` = |tau|; ``peak`` = max over time of
+    |tau|; ``rms`` = sqrt(int |tau|^2 dt / elapsed time).  A map is stored (n_t1, n_t0) like WallMaps.
+    """
+
+    def __init__(self, solver, side: str):
+        self.solver, self.side = solver, side
+        self.axis, self.hi = divmod(SIDES.index(side), 2)
+        shape = solver.boundaries.transverse_shape(self.axis)
+        real, dev = solver.real, solver.device
+        self.tau = [wp.zeros(shape, dtype=real, device=dev) for _ in range(2)]
+        self.abs = wp.zeros(shape, dtype=real, device=dev)
+        self.peak = wp.zeros(shape, dtype=real, device=dev)
+        self.sumsq = wp.zeros(shape, dtype=real, device=dev)
+        self.elapsed = 0.0
+        g = solver.grid
+        self.coords = tuple(g.centers(a) for a in range(g.dim) if a != self.axis)
+        self.kj = jet_kernels_for(real)
+
+    def accumulate(self, dt: float) -> None:
+        sv, g = self.solver, self.solver.grid
+        wp.launch(self.kj.accumulate_wall_shear, dim=self.abs.shape, device=sv.device,
+                  inputs=[sv.w, sv.visc, sv.nmat, sv.dim, self.axis, self.hi, g.halo, g.cells[self.axis], *g.halos,
+                          *sv.centers, *sv.faces, sv.real(dt)],
+                  outputs=[self.tau[0], self.tau[1], self.abs, self.peak, self.sumsq])
+        self.elapsed += dt
+
+    def _squeeze(self, a: np.ndarray) -> np.ndarray:
+        return a[0] if len(self.coords) == 1 else a
+
+    def maps(self) -> dict[str, np.ndarray]:
+        """Host copies: tau (per transverse axis), abs, peak, rms [Pa] (2D: 1-D arrays along the wall)."""
+        sq = self.sumsq.numpy()
+        rms = np.sqrt(sq / self.elapsed) if self.elapsed > 0 else np.sqrt(np.zeros_like(sq))
+        out = {f"tau_{i}": self._squeeze(t.numpy()) for i, t in enumerate(self.tau[: len(self.coords)])}
+        out.update(abs=self._squeeze(self.abs.numpy()), peak=self._squeeze(self.peak.numpy()), rms=self._squeeze(rms))
+        return out
+
+    def state_dict(self) -> dict[str, np.ndarray]:
+        return {"shear_peak": self.peak.numpy().copy(), "shear_sumsq": self.sumsq.numpy().copy(),
+                "shear_elapsed": np.array(self.elapsed)}
+
+    def load_state_dict(self, d: dict[str, np.ndarray]) -> None:
+        self.peak.assign(d["shear_peak"])
+        self.sumsq.assign(d["shear_sumsq"])
+        self.elapsed = float(d["shear_elapsed"])
+        self.accumulate(0.0)
+
+    def face_index(self, point) -> tuple[int, int]:
+        """(t1, t0) index of the wall face nearest to ``point`` projected on the wall."""
+        others = [a for a in range(self.solver.grid.dim) if a != self.axis]
+        idx = [int(np.argmin(np.abs(c - point[a]))) for c, a in zip(self.coords, others)] + [0]
+        return idx[1], idx[0]
 
 
 def probe_cells(grid, points) -> list[tuple[int, int, int]]:

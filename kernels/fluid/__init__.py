@@ -10,6 +10,7 @@ one Warp module:
   count (EOS helpers, ghost cells, time-step limit, diagnostics, viscosity,
   sources, the benchmark reference), with the material count a run-time
   argument;
+* ``jet_kernels_for(real)``: nozzle inflow ghost cells and the wall-shear map (jet.py);
 * ``stage_kernels_for(real, nmat, dim)``: the hot path of a time step (face
   fluxes, stage update, relaxation, primitives, the fused stage), built with
   the material count N and the dimension D as compile-time constants so that
@@ -33,7 +34,7 @@ from __future__ import annotations
 import functools
 from types import SimpleNamespace
 
-from . import boundary, diagnostics, eos, fused, reference, relax, riemann, update, viscous
+from . import boundary, diagnostics, eos, fused, jet, reference, relax, riemann, update, viscous
 
 
 @functools.lru_cache(maxsize=None)
@@ -57,3 +58,13 @@ def stage_kernels_for(real, nmat: int, dim: int) -> SimpleNamespace:
     for part in (eos, riemann, relax, update, fused):
         part.build(real, ns)
     return ns
+
+
+@functools.lru_cache(maxsize=None)
+def jet_kernels_for(real) -> SimpleNamespace:
+    """Nozzle ghost cells and wall-shear maps (kernels/fluid/jet.py), a Warp module of their own so that the
+    cases without them neither compile them nor change the other modules' code."""
+    ns = SimpleNamespace(real=real, module=f"gpucav_fluid_jet_{real.__name__}")
+    jet.build(real, ns)
+    return ns
+

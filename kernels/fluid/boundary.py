@@ -23,6 +23,7 @@ Kinds (gpucav.fluid.boundaries.KIND_CODES): 0 extrapolation (copy the first inte
   leave at p = p_inf.  V (``ff_memory``) is integrated by advance_far_field, once per time step.
 4 inflow: prescribed primitives (alpha, rho), normal velocity speed * profile(s) into the domain,
   pressure extrapolated.
+The nozzle kind (6) is filled by kernels/fluid/jet.py instead.
 """
 
 import warp as wp
@@ -80,8 +81,11 @@ def build(real, ns) -> None:
                   hx: int, hy: int, hz: int, p_inf: real, inflow: Vec, inflow_speed: real, profile: int,
                   radius: real, xc: Vec, yc: Vec, zc: Vec, wall_v: wp.array2d(dtype=real),
                   xf: Vec, yf: Vec, zf: Vec, geom: real, ox: real, oy: real, oz: real,
-                  ff_memory: wp.array2d(dtype=real), w: Arr):
-        """Fill ``halo`` ghost layers of side ``side`` (0 low, 1 high) of ``axis`` in w (see module docstring)."""
+                  ff_memory: wp.array2d(dtype=real), has_offset: int, p_offset: wp.array2d(dtype=real), w: Arr):
+        """Fill ``halo`` ghost layers of side ``side`` (0 low, 1 high) of ``axis`` in w (see module docstring).
+
+        ``has_offset`` != 0 (far field only): the target pressure of face (t1, t0) is p_inf + p_offset[t1, t0]
+        (a prescribed outer-flow pressure, e.g. Homann's); 0: p_inf (p_offset is not read)."""
         kk, jj, ii = wp.tid()
         i = ii + hx
         j = jj + hy
@@ -141,16 +145,19 @@ def build(real, ns) -> None:
                     if d != axis:
                         w[2 * n + d, gk, gj, gi] = -w[2 * n + d, sk, sj, si]
         elif kind == 3:
+            pt = p_inf
+            if has_offset != 0:
+                pt = p_inf + p_offset[t1, t0]
             p = w[pidx, sk, sj, si]
             rho, c = cell_rho_c(w, mat, nmat, dim, si, sj, sk)
             z = rho * c  # acoustic impedance
             uout = sgn * w[un, sk, sj, si]
-            wout = p - p_inf + z * uout
+            wout = p - pt + z * uout
             win = real(0.0)
             if geom > real(0.0):
                 ur = face_radial_velocity(w, n, dim, axis, side, si, sj, sk, xf, yf, zf, xc, yc, zc, ox, oy, oz)
                 win = ff_memory[t1, t0] + z * (ur - uout)
-            w[pidx, gk, gj, gi] = p_inf + real(0.5) * (wout + win)
+            w[pidx, gk, gj, gi] = pt + real(0.5) * (wout + win)
             w[un, gk, gj, gi] = sgn * real(0.5) * (wout - win) / z
         elif kind == 4:
             for v in range(2 * n):
@@ -176,11 +183,12 @@ def build(real, ns) -> None:
     def advance_far_field(mat: Mat, nmat: int, dim: int, axis: int, side: int, halo: int, ncell: int,
                           hx: int, hy: int, hz: int, p_inf: real, dt_memory: real, store_rate: int, geom: real,
                           ox: real, oy: real, oz: real, xf: Vec, yf: Vec, zf: Vec, xc: Vec, yc: Vec, zc: Vec,
-                          w: Arr, ff_memory: wp.array2d(dtype=real), ff_rate: wp.array2d(dtype=real)):
+                          w: Arr, has_offset: int, p_offset: wp.array2d(dtype=real),
+                          ff_memory: wp.array2d(dtype=real), ff_rate: wp.array2d(dtype=real)):
         """Radiation-condition memory of one far-field side, per boundary face (t1, t0):
         V += dt_memory * rate (forward Euler from the last accepted time), then, if store_rate,
         rate = -geom c p' / R from the first interior cell (p' = p - p_inf) and the face's distance R
-        from the origin (see the module docstring)."""
+        from the origin (see the module docstring); with ``has_offset`` p_inf + p_offset[t1, t0] for p_inf."""
         t1, t0 = wp.tid()
         first = halo
         if side == 1:
@@ -191,7 +199,10 @@ def build(real, ns) -> None:
             p = w[2 * nmat + dim, k, j, i]
             rho, c = cell_rho_c(w, mat, nmat, dim, i, j, k)
             R = face_distance(dim, axis, side, i, j, k, xf, yf, zf, xc, yc, zc, ox, oy, oz)
-            ff_rate[t1, t0] = -geom * c * (p - p_inf) / R
+            pt = p_inf
+            if has_offset != 0:
+                pt = p_inf + p_offset[t1, t0]
+            ff_rate[t1, t0] = -geom * c * (p - pt) / R
 
     ns.fill_halo = fill_halo
     ns.advance_far_field = advance_far_field

@@ -77,6 +77,8 @@ def build(real, ns) -> None:
             div = div + grad[c, c]
         if axisym != 0 and axis == 1:
             div = div + uf[0] / center(xf, i)
+        if axisym != 0 and axis == 0 and xf[i] > real(0.0):  # the hoop part u_r / r of div u at the r-face radius
+            div = div + uf[0] / xf[i]
         tau = vec3r()
         work = real(0.0)
         for c in range(dim):
