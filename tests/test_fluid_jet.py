@@ -96,10 +96,10 @@ def test_wall_shear_map_is_exact_for_a_quadratic_profile():
 
 
 def test_nozzle_face_velocity_is_the_tanh_profile():
-    """Nozzle ghosts: the face value (ghost + inner) / 2 of u_n is U (1 - tanh((s - R) / (2 theta))) / 2 to
-    round-off (the orifice centred off the origin, 3D), the tangential face velocity 0 (no-slip plate), and
-    the profile's momentum thickness int u/U (1 - u/U) ds is theta within 2 % (the trapezoid sum on 4 cells
-    per theta; exact: theta in the planar limit R >> theta)."""
+    """Nozzle ghosts: the face value (ghost + inner) / 2 of u_n is Michalke's U (1 + tanh(R / (4 theta) (R / s -
+    s / R))) / 2 to round-off (the orifice centred off the origin, 3D), the tangential face velocity 0 (no-slip
+    plate), and the profile's momentum thickness int u/U (1 - u/U) ds is theta within 4 % (R / theta = 8:
+    the profile's curvature; -> theta for R >> theta; the trapezoid sum on 4 cells per theta)."""
     U, Rn, th = 50.0, 0.4e-3, 0.05e-3
     cen = (0.1e-3, -0.2e-3)
     water = MaterialConfig(name="water")
@@ -119,10 +119,10 @@ def test_nozzle_face_velocity_is_the_tanh_profile():
     x, y = s.grid.centers(0), s.grid.centers(1)
     X, Y = np.meshgrid(x, y, indexing="xy")
     sd = np.hypot(X - cen[0], Y - cen[1])
-    prof = 0.5 * (1.0 - np.tanh((sd - Rn) / (2 * th)))
+    prof = 0.5 * (1.0 + np.tanh(Rn / (4 * th) * (Rn / np.maximum(sd, 1e-3 * Rn) - sd / Rn)))
     assert np.allclose(face[2 * n + 2], U * prof, rtol=0, atol=1e-12 * U)
     assert np.allclose(face[2 * n], 0.0, atol=1e-12) and np.allclose(face[2 * n + 1], 0.0, atol=1e-12)
     row = np.argmin(np.abs(y - cen[1]))
     u = face[2 * n + 2][row] / U
     theta = np.trapezoid(u * (1 - u), x) / 2.0  # both sides of the centre
-    assert abs(theta / th - 1.0) < 0.02, theta / th
+    assert abs(theta / th - 1.0) < 0.04, theta / th

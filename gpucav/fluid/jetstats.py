@@ -10,7 +10,7 @@ four half-lines +-x, +-y through the orifice centre), n the distance from the ma
   1994), B = 6.06, S = 0.096 (Panchapakesan & Lumley, JFM 246, 1993);
 * wall jet at r / D = 2, 3, ...: the peak radial velocity u_m / V0, its height n_m and the outer
   half-velocity height n_half; exponents of u_m ~ r^a and n_half ~ r^b fitted over 3 <= r / D <= 7 (inside
-  the domain), beside potential-flow thinning (a = 0, b = -1: a sheet spreading at constant speed) and
+  the domain and >= 2 D from its side boundary), beside potential-flow thinning (a = 0, b = -1: a sheet spreading at constant speed) and
   Glauert's (JFM 1, 1956) radial wall jet: laminar a = -3/2, b = 5/4; turbulent, measured a ~ -1.1,
   b ~ 0.9 (Poreh, Tsuei & Cermak, J. Appl. Mech. 34, 1967);
 * wall shear and pressure at r = 2 D (final, RMS and peak maps).
@@ -21,6 +21,7 @@ import math
 
 import numpy as np
 
+from ..io.plots import figure, save_figure
 from .options import SIDES, Boundary
 
 __all__ = ["jet_report", "jet_geometry", "mean_velocity"]
@@ -154,7 +155,8 @@ def jet_report(module) -> dict[str, tuple[float, str]]:
         out[f"wall_jet_nhalf_r{k}D"] = (nh_k / D, "1")
         um.append((k, um_k))
         nh.append((k, nh_k))
-    fit = [(k, a, b) for (k, a), (_k, b) in zip(um, nh) if 3 <= k <= 7]
+    hw = float(r.max() + 0.5 * (r[-1] - r[-2])) / D  # the side boundary's distance [D]
+    fit = [(k, a, b) for (k, a), (_k, b) in zip(um, nh) if 3 <= k <= min(7.0, hw - 2.0)]
     if len(fit) >= 2:
         kk = np.array([f[0] for f in fit], float)
         out["wall_jet_um_exponent"] = (_fit_power(kk, np.array([f[1] for f in fit])), "1")

@@ -65,7 +65,7 @@ class Profile(str, enum.Enum):
     UNIFORM = "uniform"
     PARABOLIC = "parabolic"  # u = u_max (1 - (s/radius)^2) inside radius, 0 outside
     TOP_HAT = "top_hat"  # u = u_max inside radius, 0 outside
-    TANH = "tanh"  # u = u_max (1 - tanh((s - radius) / (2 theta))) / 2, momentum thickness theta (nozzle.theta)
+    TANH = "tanh"  # u = u_max (1 + tanh(R / (4 theta) (R / s - s / R))) / 2 (Michalke), momentum thickness ~theta (nozzle.theta)
 
 
 class FarFieldPressure(str, enum.Enum):

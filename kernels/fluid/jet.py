@@ -10,9 +10,10 @@ With s the distance from the orifice centre (c0, c1) on the face (the two transv
 order; one in 2D), the normal component into the domain is
 
     u_n = U [shape(s) + disturbance(s, t)],
-    shape: uniform 1 | parabolic max(1 - s^2 / R^2, 0) | top hat (s <= R) | tanh (1 - tanh((s - R) / (2 theta))) / 2,
+    shape: uniform 1 | parabolic max(1 - s^2 / R^2, 0) | top hat (s <= R) |
+           tanh (1 + tanh(R / (4 theta) (R / s - s / R))) / 2,
 
-(the tanh layer's momentum thickness int u/U (1 - u/U) ds is theta), the disturbance
+(Michalke & Hermann, JFM 114, 1982: 1 on the axis, momentum thickness -> theta for R >> theta), the disturbance
 
     A_l sin(omega_l t) shape  +  4 shape (1 - shape) A_a sum_m cos(m phi + phase_m) sin(omega_m t + psi_m)
 
@@ -111,7 +112,8 @@ def build(real, ns) -> None:
             if s > radius:
                 shape = real(0.0)
         elif profile == 3:
-            shape = real(0.5) * (real(1.0) - wp.tanh((s - radius) / (real(2.0) * theta)))
+            if s > real(1e-3) * radius:
+                shape = real(0.5) * (real(1.0) + wp.tanh(radius / (real(4.0) * theta) * (radius / s - s / radius)))
         amp = a_long * wp.sin(omega_long * t) * shape
         if nmodes > 0:
             phi = wp.atan2(d1, d0)

@@ -1,0 +1,89 @@
+"""Paper Figs. 8-10 (section 3.2): a submerged round water jet from a nozzle plate impinging on a wall.
+
+Jet: D = 0.5 mm, V0 = 100 m/s (the nozzle pressure drop dP = rho V0^2 / 2 = 5 MPa), Re = V0 D / nu = 5.0e4,
+Mach V0 / c = 0.067 (Tillotson water, c = 1483 m/s).  The paper gives no jet numbers; these are those of
+issue 13's example, inside the range of cleaning / erosion-test cavitating jets (orifices 0.4-2 mm driven
+by 5-35 MPa, ASTM G134 and Soyama, "Cavitating jet: a review", Appl. Sci. 10 (2020) 7280).  Cavitation
+number sigma = (P_amb - P_v) / dP with P_v = 2340 Pa: 0.0195 at the default P_amb = 0.1 MPa (a
+supercavitating jet if it cavitated; the next issue raises P_amb towards sigma ~ 0.3-1, e.g. --param
+ambient=3e6 gives 0.60).  This case has no cavitation model: the fluid is single-phase water.
+
+Geometry: the orifice (tanh profile, momentum thickness theta) is centred on the nozzle plate (z = 0, no-slip
+outside the orifice); the wall (no-slip, mapped: pressure and shear) at z = standoff D; the side (r or
+|x|, |y| = half_width D) is the characteristic far field at P_amb with the radiation memory about the
+stagnation point.  ``free=True`` replaces the wall by a far field (the free-jet variant for the centreline
+decay and spreading rate over x/D = 8-12: use standoff >= 13).  Disturbances: the longitudinal mode
+(amplitude 2 % of V0 at St_D = 0.4; the jet starts over 2 D / V0 with a sin^2 ramp, an impulsive start
+sends a rho c V0 ~ 150 MPa water-hammer pulse) rolls the shear layer up into rings; in 3D the azimuthal modes
+m = 1..4 (2 % each, seed 0) seed the streamwise vortices.
+
+r-z (default, CPU): 12 cells per D, r <= 6 D, standoff 5 D: ~4300 cells, t_end = 24 D / V0 = 120 us (the
+jet reaches the wall at ~8 D / V0 and the wall jet the side at ~20 D / V0), a few minutes on 2 cores.
+3D (``dim3=True``, GPU): full azimuth, no symmetry planes, --param cells_per_d=24 (wall spacing D / 24;
+wall_stretch=2.2 brings the wall spacing to ~D / 48 by a sinh clustering), domain
++-8 D (half_width=8).  Statistics (report 'jet', gpucav/fluid/jetstats.py) are time averages over the
+output samples after ``average_after`` D / V0.  fig09_wall_jet and fig10_wall_shear use this run.
+"""
+from gpucav.cases import apply_overrides
+from gpucav.config import Case, DriveKind, DrivingPressure, LiquidConfig, OutputConfig, Precision, TimeConfig
+from gpucav.fluid.options import (AxisConfig, Boundary, BoundaryConfig, FluidConfig, Geometry, InitialConfig,
+                                  MaterialConfig, NozzleConfig, ProbeConfig, Profile, RegionState, Report)
+
+DESCRIPTION = ("Figs. 8-10: D = 0.5 mm, V0 = 100 m/s submerged water jet (Re 5e4) on a wall at 5 D (r-z; 3D with "
+               "dim3=True): axial velocity, vorticity, wall-jet profiles, wall pressure and shear maps")
+
+D = 0.5e-3  # nozzle diameter [m]
+V0 = 100.0  # jet velocity [m/s]
+MU = 1.0e-3  # water viscosity [Pa s]
+RHO = 1000.0  # [kg/m^3]
+P_VAPOUR = 2340.0  # [Pa]
+
+
+def jet_numbers(ambient: float) -> dict[str, float]:
+    """D, V0, Re, dP = rho V0^2 / 2, sigma = (P_amb - P_v) / dP."""
+    dp = 0.5 * RHO * V0 * V0
+    return {"D": D, "V0": V0, "Re": RHO * V0 * D / MU, "dP": dp, "sigma": (ambient - P_VAPOUR) / dp}
+
+
+def make_case(standoff: float = 5.0, cells_per_d: int = 12, dim3: bool = False, free: bool = False,
+              ambient: float = 1.0e5, half_width: float = 6.0, t_flow: float = 24.0, average_after: float = 12.0,
+              wall_stretch: float = 0.0, precision: str = "float64", **overrides) -> Case:
+    """``standoff``, ``half_width`` in D; ``t_flow``, ``average_after`` in D / V0; ``wall_stretch``: sinh
+    clustering of the axial cells towards the wall (2.2: wall spacing ~0.5 of the mean)."""
+    n_d = int(cells_per_d)
+    # wall_stretch beta > 0: sinh clustering towards the wall (spacing there ~ beta / sinh(beta) of the mean)
+    dz_axis = AxisConfig(0.0, standoff * D, int(round(standoff * n_d)), stretch=wall_stretch,
+                         cluster_at=standoff * D)
+    theta = max(D / 8.0, 3.0 * D / n_d)  # D / theta = 8 at 24 cells per D, >= 3 cells
+    nozzle = NozzleConfig(theta=theta, longitudinal=0.02, azimuthal=0.02 if dim3 else 0.0, modes=4, strouhal=0.4,
+                          seed=0, ramp=2.0 * D / V0)
+    water = MaterialConfig(name="water", viscosity=MU)
+    top = Boundary.FAR_FIELD if free else Boundary.NO_SLIP_WALL
+    common = dict(inflow_state=RegionState(0, ambient), inflow_speed=V0, inflow_radius=0.5 * D,
+                  inflow_profile=Profile.TANH, nozzle=nozzle, no_slip_second_order=True)
+    if dim3:
+        L = half_width * D
+        n = int(round(2 * half_width * n_d))
+        axes = (AxisConfig(-L, L, n), AxisConfig(-L, L, n), dz_axis)
+        b = BoundaryConfig(x_lo=Boundary.FAR_FIELD, x_hi=Boundary.FAR_FIELD, y_lo=Boundary.FAR_FIELD,
+                           y_hi=Boundary.FAR_FIELD, z_lo=Boundary.NOZZLE, z_hi=top,
+                           far_field_origin=(0.0, 0.0, standoff * D), **common)
+        geometry, wall = Geometry.THREE_D, "z_hi"
+        probes = tuple((r * D, 0.0, standoff * D) for r in (0.0, 1.0, 2.0, 3.0, 4.0))
+    else:
+        axes = (AxisConfig(0.0, half_width * D, int(round(half_width * n_d))), dz_axis)
+        b = BoundaryConfig(x_lo=Boundary.AXIS, x_hi=Boundary.FAR_FIELD, y_lo=Boundary.NOZZLE, y_hi=top,
+                           far_field_origin=(0.0, standoff * D), **common)
+        geometry, wall = Geometry.AXISYMMETRIC, "y_hi"
+        probes = tuple((r * D, standoff * D) for r in (0.0, 1.0, 2.0, 3.0, 4.0))
+    fluid = FluidConfig(geometry=geometry, axes=axes, materials=(water,), viscous=True, low_mach=True,
+                        boundaries=b, initial=InitialConfig(background=RegionState(0, ambient)),
+                        probes=ProbeConfig(points=probes, wall_side=None if free else wall, wall_shear=not free,
+                                           average_after=average_after * D / V0),
+                        report=Report.JET)
+    t_end = t_flow * D / V0
+    case = Case(name="fig08_submerged_jet", description=DESCRIPTION, precision=Precision(precision),
+                time=TimeConfig(t_end=t_end, cfl=0.4), output=OutputConfig(samples=240, checkpoints=2, vtk_frames=4),
+                liquid=LiquidConfig(density=RHO, viscosity=MU, vapor_pressure=P_VAPOUR),
+                driving=DrivingPressure(kind=DriveKind.CONSTANT, p0=ambient), fluid=fluid)
+    return apply_overrides(case, overrides)
