@@ -221,6 +221,8 @@ def build_simulation(case: Case, device: Any) -> Simulation:
         modules.append(fluid)
     if case.nuclei is not None:
         nuclei = make_nuclei(case, device)
+        if fluid is not None:
+            nuclei.couple(fluid)  # source hook in place before the first step (a restart's first step needs it)
         modules.append(nuclei)
     if case.bem is not None:
         bem = make_bem(case, device)

@@ -105,17 +105,22 @@ class NucleiModule:
         """The series row at an output sample."""
         return self._series_row(float(t))
 
-    def sample_fluid(self, fluid) -> None:
-        """Loop order, after the fluid step: read the fluid (a contracts.FluidView, or the fluid adapter
-        holding one as ``solver``) at the nuclei; the first call checks the grid and installs the source hook."""
+    def couple(self, fluid) -> None:
+        """Attach to the fluid (a contracts.FluidView, or the fluid adapter holding one as ``solver``): check the
+        grid and install the source hook.  build_simulation calls it before the first step, so that the first
+        fluid step after a restart already sees the deposited field of the checkpoint."""
         view = getattr(fluid, "solver", fluid)
+        if tuple(view.grid.halos) != tuple(self.ginfo.halos) or tuple(view.grid.cells) != tuple(self.ginfo.cells):
+            raise ValueError("nuclei: the fluid grid differs from the one the nuclei were built for")
+        self.view = view
+        if self.cfg.two_way:
+            view.source = self.solver.source
+
+    def sample_fluid(self, fluid) -> None:
+        """Loop order, after the fluid step: read the fluid at the nuclei (coupling first if not yet coupled)."""
         if self.view is None:
-            if tuple(view.grid.halos) != tuple(self.ginfo.halos) or tuple(view.grid.cells) != tuple(self.ginfo.cells):
-                raise ValueError("nuclei: the fluid grid differs from the one the nuclei were built for")
-            self.view = view
-            if self.cfg.two_way:
-                view.source = self.solver.source
-        self.solver.sample(view.w, view.nmat, self._last_dt)
+            self.couple(fluid)
+        self.solver.sample(self.view.w, self.view.nmat, self._last_dt)
 
     def step(self, t: float, dt: float) -> None:
         self._inject(t, dt)
@@ -226,6 +231,7 @@ class NucleiModule:
         d.update({"field": self.solver.field.numpy().copy(), "p_new": self.solver.p_new.numpy().copy(),
                   "counts": np.array([self.solver.used, int(self.solver.sampled), self.injected, self.cap_hits,
                                       self.removed]),
+                  "last_dt": np.array(self._last_dt),
                   "mass0": np.array(math.nan if self.mass0 is None else self.mass0)})
         return d
 
@@ -238,6 +244,8 @@ class NucleiModule:
         s.used, s.sampled = used, bool(sampled)
         m0 = float(d["mass0"])
         self.mass0 = None if math.isnan(m0) else m0
+        self._last_dt = float(d["last_dt"]) if "last_dt" in d else 0.0
+        s.prepare()  # widths, home cells and the max |R'|/R of max_dt, as the checkpointed run's last deposit left them
 
     def vtk_datasets(self, t: float) -> dict:
         import pyvista as pv  # noqa: PLC0415  (optional heavy dependency)
