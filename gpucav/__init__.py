@@ -5,4 +5,4 @@ import os
 # the banner would land in the middle of `gpucav show` / `list` output.  A user's own setting wins.
 os.environ.setdefault("ENABLE_TAICHI_HEADER_PRINT", "False")
 
-__version__ = "0.1.0"
+__version__ = "0.1.0"  # the one source of the version: pyproject.toml reads it (tool.setuptools.dynamic)

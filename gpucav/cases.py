@@ -13,15 +13,38 @@ from .config import Case
 from .schema import ConfigError, from_dict, set_path
 
 
+#: where the shipped cases sit inside an installed wheel (pyproject maps the repository's cases/ here)
+PACKAGED = "case_files"
+
+
 def cases_dir() -> Path:
-    """The repository's cases/ folder (or $GPUCAV_CASES)."""
-    env = os.environ.get("GPUCAV_CASES")
-    return Path(env) if env else Path(__file__).resolve().parents[1] / "cases"
+    """The shipped cases: the repository's cases/ in a clone (editable install included),
+    gpucav/case_files/ in an installed wheel."""
+    here = Path(__file__).resolve().parent
+    clone = here.parent / "cases"
+    if (here.parent / "pyproject.toml").is_file() and clone.is_dir():
+        return clone
+    return here / PACKAGED
+
+
+def case_dirs() -> list[Path]:
+    """Where case names are looked up, first match winning: each folder of $GPUCAV_CASES
+    (os.pathsep-separated), then the shipped cases.  $GPUCAV_CASES adds cases; one of its
+    files named like a shipped case shadows it."""
+    env = os.environ.get("GPUCAV_CASES", "")
+    extra = [Path(d).expanduser() for d in env.split(os.pathsep) if d.strip()]
+    return [*extra, cases_dir()]
 
 
 def available() -> dict[str, Path]:
-    d = cases_dir()
-    return {p.stem: p for p in sorted(d.glob("*.py")) if not p.stem.startswith("_")} if d.is_dir() else {}
+    """Case name -> file over every folder of case_dirs() (an earlier folder wins a name), sorted by name."""
+    out: dict[str, Path] = {}
+    for d in case_dirs():
+        if d.is_dir():
+            for p in sorted(d.glob("*.py")):
+                if not p.stem.startswith("_"):
+                    out.setdefault(p.stem, p)
+    return dict(sorted(out.items()))
 
 
 def load_module(name_or_path: str) -> ModuleType:

@@ -15,7 +15,7 @@ from . import cases
 from .contracts import BlowUp
 from .device import DeviceError, DeviceKind, info, select
 from .io.atomic import write_json
-from .runner import run_case
+from .runner import run_case, version_string
 from .schema import ConfigError, flat_paths
 
 EXIT_BAD_INPUT = 2
@@ -24,8 +24,20 @@ EXIT_BLOWUP = 3
 BENCHES = ("fluid", "coating", "nuclei", "bem")
 
 
+class _Version(argparse.Action):
+    """--version, computed only when asked (the git call costs a subprocess)."""
+
+    def __init__(self, option_strings, dest, **kw):
+        super().__init__(option_strings, dest, nargs=0, default=argparse.SUPPRESS, **kw)
+
+    def __call__(self, parser, namespace, values, option_string=None):
+        print(version_string())
+        parser.exit()
+
+
 def _parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="gpucav", description="Cavitation surface-cleaning simulator.")
+    p.add_argument("--version", action=_Version, help="print the version (and, in a clone, the git commit)")
     sub = p.add_subparsers(dest="command", required=True)
     r = sub.add_parser("run", help="run a case")
     r.add_argument("case", help="case name (see `gpucav list`) or path to a case .py file")

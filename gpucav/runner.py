@@ -31,13 +31,24 @@ class RunResult:
     sim: Simulation
 
 
-def git_hash() -> str:
+def git_hash() -> str | None:
+    """The short commit of the clone gpucav runs from (editable install or source tree), "unknown" when
+    git cannot tell; None for an installed wheel (no clone around it: a git repository that merely
+    contains site-packages is not ours)."""
+    root = Path(__file__).resolve().parents[1]
+    if not ((root / ".git").exists() and (root / "pyproject.toml").is_file()):
+        return None
     try:
-        root = Path(__file__).resolve().parents[1]
         return subprocess.run(["git", "-C", str(root), "rev-parse", "--short", "HEAD"], capture_output=True,
                               text=True, timeout=5).stdout.strip() or "unknown"
     except Exception:
         return "unknown"
+
+
+def version_string() -> str:
+    """``gpucav 0.1.0`` and, in a clone, ``(git abc1234)``: what ``gpucav --version`` prints."""
+    g = git_hash()
+    return f"gpucav {__version__}" + (f" (git {g})" if g else "")
 
 
 def _flat(d: dict, prefix: str = "") -> dict:
