@@ -12,7 +12,9 @@ from ..config import Case
 from ..contracts import BlowUp
 from ..driving import driving_pressure, driving_pressure_rate
 from ..grid import Grid
-from .options import NucleiConfig, SizeConfig, SizeDistribution
+from ..materials import density_from_pressure
+from . import reports
+from .options import NucleiConfig, NucleiReport, SizeConfig, SizeDistribution
 from .solver import STATE_FIELDS, GridInfo, LiquidProps, NucleiSolver
 
 SIDES = ("x_lo", "x_hi", "y_lo", "y_hi", "z_lo", "z_hi")
@@ -33,6 +35,12 @@ def draw_radii(size: SizeConfig, m: int, rng: np.random.Generator) -> np.ndarray
 
 def seed_region(region, rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray]:
     lo, hi = np.asarray(region.lo, float), np.asarray(region.hi, float)
+    if min(region.lattice) > 0:
+        n = np.asarray(region.lattice)
+        axes = [lo[a] + (np.arange(n[a]) + 0.5) * (hi[a] - lo[a]) / n[a] for a in range(3)]
+        z, y, x = np.meshgrid(axes[2], axes[1], axes[0], indexing="ij")
+        pos = np.stack([x.ravel(), y.ravel(), z.ravel()], axis=1)
+        return pos, draw_radii(region.size, len(pos), rng)
     if region.min_spacing <= 0:  # vectorised (10^7 nuclei): oversample the box, keep the ball if asked
         pos = np.zeros((0, 3))
         while len(pos) < region.count:
@@ -83,12 +91,15 @@ class NucleiModule:
             if len(R0):
                 p_eq = np.full(len(R0), cfg.equilibrium_pressure) if peq is None else peq
                 self.solver.add(pos, R0, np.zeros((len(R0), 3)) if peq is None else self._hand_vel, p_eq)
+        if cfg.two_way:  # the seeded nuclei are in the mixture from t = 0 (void fraction; rates are zero)
+            self.solver.deposit()
         self.injected = 0
         self.cap_hits = 0
         self.removed = 0
         self.view = None
         self.mass0 = None
         self._last_dt = 0.0  # the flow step before the next sample (the fluid has just taken it)
+        self.alpha_layer = math.nan  # report 'sound_speed': mean deposited void fraction between the probes at step 1
 
     def _hand_placed(self):
         b = self.cfg.bubbles
@@ -133,6 +144,9 @@ class NucleiModule:
     def deposit(self, fluid=None) -> None:
         if self.cfg.two_way:
             self.solver.deposit()
+            if self.cfg.report == NucleiReport.SOUND_SPEED and math.isnan(self.alpha_layer):
+                i0, i1 = sorted(self._probe_index(k) for k in (0, 1))
+                self.alpha_layer = float(self.solver.field.numpy()[0][:, :, i0: i1 + 1].mean())
         R = self.solver.R.numpy()[: self.solver.used] if self.solver.used <= 64 else None
         if R is not None and not np.all(np.isfinite(R)):
             raise BlowUp("nuclei", -1, math.nan, f"nucleus {int(np.argmax(~np.isfinite(R)))}", "non-finite radius")
@@ -198,6 +212,8 @@ class NucleiModule:
         if "nuclei_liquid_mass_error" in series and np.isfinite(series["nuclei_liquid_mass_error"]).any():
             e = series["nuclei_liquid_mass_error"]
             out["liquid_mass_error"] = (float(np.nanmax(np.abs(e))), "1")
+        if self.cfg.report == NucleiReport.SOUND_SPEED:
+            out.update(self.sound_speed_report(series))
         if self.cfg.reference_ode and n:
             ref = self.reference_ode(float(s.R0.numpy()[0]), float(s.pg0.numpy()[0]))
             for key, mine, theirs in (("R_max_error", ext[0, 1], ref[1]), ("t_min_error", ext[0, 2], ref[2]),
@@ -206,6 +222,48 @@ class NucleiModule:
             out.update({"reference_R_max": (ref[1], "m"), "reference_t_min": (ref[2], "s"),
                         "reference_R_min": (ref[3], "m")})
         return out
+
+    def _probe_index(self, k: int) -> int:
+        """x index of the cell centre nearest to fluid probe k (as the fluid's probes pick it)."""
+        g = self.ginfo
+        x = self.case.fluid.probes.points[k][0]
+        return int(np.clip(math.floor((x - g.lo[0]) / g.dx[0]), 0, g.cells[0] - 1))
+
+    def sound_speed_report(self, series: dict[str, np.ndarray]) -> dict[str, tuple[float, str]]:
+        """Low-frequency sound speed of a uniform bubbly layer crossed along x by a weak pulse.
+
+        Measured: sound_speed = (x_1 - x_0) / (t_1 - t_0), t_i the time centroid of the pulse at fluid probe i
+        (reports.pulse_centroid: the omega -> 0 group delay, so the low-frequency limit itself), x_i the probe's
+        cell centre; sound_speed_peak uses the times of the pulse peaks instead (the group speed at the pulse's
+        frequencies, below the limit by ~(3/2)(f / f0)^2).  Reference: the omega -> 0 limit of the linear
+        theory with the model's own gas law, 1 / (rho_m c^2) = (1 - alpha) / (rho_l c_l^2) + alpha / K, with
+        K = k p_g0 - 2 sigma / (3 R0) per nucleus (volume-weighted harmonic mean), alpha the mean deposited void
+        fraction between the probes after the first step, rho_l and c_l the fluid's liquid at its background
+        state; Wood's speed takes K = k p_eq (no surface tension)."""
+        g, s = self.ginfo, self.solver
+        t = series["t"]
+        bg = self.case.fluid.initial.background
+        x0, x1 = (g.lo[0] + (self._probe_index(k) + 0.5) * g.dx[0] for k in (0, 1))
+        t0, t1 = (reports.peak_time(t, series[f"fluid_p_probe{k}"]) for k in (0, 1))
+        c0, c1 = (reports.pulse_centroid(t, series[f"fluid_p_probe{k}"], bg.pressure) for k in (0, 1))
+        measured = (x1 - x0) / (c1 - c0) if c1 != c0 else math.nan
+        peak = (x1 - x0) / (t1 - t0) if t1 != t0 else math.nan
+        mat = self.case.fluid.materials[bg.material].resolve()
+        rho = bg.density if bg.density is not None else density_from_pressure(mat, bg.pressure)
+        c_l = float(np.sqrt(mat.sound_speed_squared_rp(rho, bg.pressure)))
+        n = s.used
+        act = s.active.numpy()[:n] != 0
+        R0, pg0 = s.R0.numpy()[:n][act], s.pg0.numpy()[:n][act]
+        V = s.share.numpy()[:n][act] * R0**3
+        lq, k = self.liquid, self.cfg.polytropic_k
+        K = V.sum() / (V / reports.bubble_stiffness(k, pg0, lq.sigma, R0)).sum()
+        K_wood = V.sum() / (V / (k * (pg0 - 2.0 * lq.sigma / R0 + lq.pv))).sum()
+        a = self.alpha_layer
+        ref = reports.low_frequency_speed(a, rho, c_l, K)
+        wood = reports.low_frequency_speed(a, rho, c_l, K_wood)
+        return {"sound_speed": (float(measured), "m/s"), "reference_speed": (ref, "m/s"), "wood_speed": (wood, "m/s"),
+                "void_fraction": (a, "1"), "sound_speed_error": ((measured - ref) / ref, "1"),
+                "sound_speed_peak": (float(peak), "m/s"), "pulse_centroid_0": (c0, "s"), "pulse_centroid_1": (c1, "s")}
 
     def reference_ode(self, R0: float, pg0: float) -> tuple[float, float, float, float]:
         """(t_Rmax, R_max, t_min, R_min) of gpucav.bubble's Keller-Herring/Miksis ODE at p_enc = driving(t)."""
@@ -231,7 +289,8 @@ class NucleiModule:
         d.update({"field": self.solver.field.numpy().copy(), "p_new": self.solver.p_new.numpy().copy(),
                   "counts": np.array([self.solver.used, int(self.solver.sampled), self.injected, self.cap_hits,
                                       self.removed]),
-                  "last_dt": np.array(self._last_dt),
+                  "last_dt": np.array(self._last_dt), "alpha_layer": np.array(self.alpha_layer),
+                  "omega": self.solver.omega.numpy().copy(),
                   "mass0": np.array(math.nan if self.mass0 is None else self.mass0)})
         return d
 
@@ -240,11 +299,14 @@ class NucleiModule:
         s.load_host_state({k: d[k] for k in STATE_FIELDS})
         s.field.assign(np.asarray(d["field"]))
         s.p_new.assign(np.asarray(d["p_new"]))
+        if "omega" in d:
+            s.omega.assign(np.asarray(d["omega"]))
         used, sampled, self.injected, self.cap_hits, self.removed = (int(x) for x in d["counts"])
         s.used, s.sampled = used, bool(sampled)
         m0 = float(d["mass0"])
         self.mass0 = None if math.isnan(m0) else m0
         self._last_dt = float(d["last_dt"]) if "last_dt" in d else 0.0
+        self.alpha_layer = float(d["alpha_layer"]) if "alpha_layer" in d else math.nan
         s.prepare()  # widths, home cells and the max |R'|/R of max_dt, as the checkpointed run's last deposit left them
 
     def vtk_datasets(self, t: float) -> dict:

@@ -15,6 +15,18 @@ class SizeDistribution(str, enum.Enum):
     POWER_LAW = "power_law"  # p(R0) ~ R0^-power_exponent on [R_min, R_max]
 
 
+class NucleiReport(str, enum.Enum):
+    """Extra summary items of the nuclei module (computed at the end of a run)."""
+
+    NONE = "none"
+    # low-frequency sound speed of a bubbly layer: arrival times of the pulse peak at fluid probes 0 and 1
+    # (keys sound_speed, reference_speed, wood_speed, void_fraction; see adapter.sound_speed_report)
+    SOUND_SPEED = "sound_speed"
+    # spherical cloud about cloud_center: per radial shell, mean collapse time and peak pressure against the
+    # isolated-bubble ODE under the same driving (see adapter.cloud_report)
+    CLOUD = "cloud"
+
+
 @dataclass(frozen=True)
 class Nucleus:
     """One nucleus placed by hand."""
@@ -57,9 +69,19 @@ class SeedRegion:
     min_spacing: float = 0.0  # reject candidates closer than this to an accepted one [m] (O(n^2): clouds only)
     size: SizeConfig = field(default_factory=SizeConfig)
     seed: int = 1
+    # > 0 on every axis: a regular lattice instead, one nucleus at the centre of each of the nx x ny x nz equal
+    # sub-boxes of [lo, hi] (count, sphere and min_spacing ignored; sizes still drawn from ``size``) [-]
+    lattice: tuple[int, int, int] = (0, 0, 0)
+
+    @property
+    def total(self) -> int:
+        """Number of nuclei the region seeds."""
+        return self.lattice[0] * self.lattice[1] * self.lattice[2] if min(self.lattice) > 0 else self.count
 
     def problems(self) -> list[str]:
         p = in_range(self.count, "count", 0, 10**8)
+        if any(n < 0 for n in self.lattice) or (max(self.lattice) > 0 and min(self.lattice) == 0):
+            p.append(f"lattice: must be all 0 (random seeding) or all > 0, got {self.lattice}")
         if any(not b > a for a, b in zip(self.lo, self.hi)):
             p.append(f"hi: must exceed lo on every axis, got lo={self.lo}, hi={self.hi}")
         return p
@@ -110,8 +132,15 @@ class NucleiConfig:
     atol_velocity: float = 1e-7  # absolute tolerance on the bubble velocity [m/s]
     max_substeps: int = 20000  # sub-step tries per bubble per flow step; past it: 8 forced steps, counted [-]
     max_volume_change: float = 0.05  # limits the flow step: dt <= this * R / (3 |dR/dt|) (two-way) [-]
+    # limits the flow step (two-way): dt <= this / omega_c, omega_c^2 = 3 (k p_g + alpha rho_l c_l^2) / (rho_l R^2),
+    # the in-phase bubble-liquid oscillation the lagged explicit coupling must resolve [-]
+    coupling_cfl: float = 0.4
     alpha_max: float = 0.5  # void fraction used in the sources is clipped here [-]
     reference_ode: bool = False  # summary: compare nucleus 0 with the gpucav.bubble Keller-Herring ODE at p = driving
+    report: NucleiReport = NucleiReport.NONE  # extra summary items
+    cloud_center: tuple[float, float, float] = (0.0, 0.0, 0.0)  # report 'cloud': centre of the cloud [m]
+    cloud_radius: float = 0.0  # report 'cloud': radius of the cloud [m]; 0: the farthest nucleus from the centre
+    shells: int = 4  # report 'cloud': radial shells of equal thickness [-]
 
     def problems(self) -> list[str]:
         p = in_range(self.polytropic_k, "polytropic_k", 1.0, 5.0 / 3.0)
@@ -120,6 +149,9 @@ class NucleiConfig:
         p += positive(self.atol_velocity, "atol_velocity", "m/s") + in_range(self.max_substeps, "max_substeps", 8, 10**8)
         p += positive(self.max_volume_change, "max_volume_change") + in_range(self.alpha_max, "alpha_max", 0.0, 0.9)
         p += positive(self.equilibrium_pressure, "equilibrium_pressure", "Pa") + in_range(self.capacity, "capacity", 0, 10**9)
+        p += in_range(self.shells, "shells", 1, 1000) + positive(self.coupling_cfl, "coupling_cfl")
+        if self.cloud_radius < 0:
+            p.append(f"cloud_radius: must be >= 0 m, got {self.cloud_radius}")
         return p
 
 
@@ -137,9 +169,14 @@ def check_case(case) -> list[str]:
     for a, ax in enumerate(fl.axes):
         if getattr(ax, "stretch", 0.0):
             p.append(f"nuclei: fluid.axes.{a} must be uniform (stretch 0) for the nuclei kernels")
-    if not (nc.bubbles or any(r.count for r in nc.regions) or (nc.inflow is not None and nc.inflow.rate > 0)):
+    if nc.report == NucleiReport.SOUND_SPEED:
+        if len(fl.probes.points) < 2:
+            p.append("nuclei.report: 'sound_speed' needs two fluid.probes.points (upstream, downstream)")
+        if nc.two_way is False:
+            p.append("nuclei.report: 'sound_speed' needs nuclei.two_way")
+    if not (nc.bubbles or any(r.total for r in nc.regions) or (nc.inflow is not None and nc.inflow.rate > 0)):
         p.append("nuclei: no nuclei (set bubbles, regions or inflow)")
     return p
 
 
-__all__ = ["NucleiConfig", "Nucleus", "SeedRegion", "InflowInjection", "SizeConfig", "SizeDistribution", "check_case"]
+__all__ = ["NucleiConfig", "NucleiReport", "Nucleus", "SeedRegion", "InflowInjection", "SizeConfig", "SizeDistribution", "check_case"]

@@ -87,6 +87,7 @@ class NucleiSolver:
         self.field = wp.zeros((NFIELD, nz, ny, nx), dtype=f64, device=dev)
         self.maxima = z(wp.int32, 1)
         self.rate = z(f64, 1)
+        self.omega = z(f64, 1)  # largest coupled oscillation frequency omega_c after the last step [1/s]
         self.counters = z(wp.int32, 2)  # sub-step cap hits, removals
         self.substeps = z(wp.int32)
         self.used = 0  # slots filled so far (slots are never reused: ids stay in order)
@@ -171,11 +172,12 @@ class NucleiSolver:
     def step(self, t: float, dt: float) -> None:
         """Advance every active nucleus from t to t + dt (sample first)."""
         k, c = self.k, self.cfg
+        self.omega.zero_()
         wp.launch(k.step_nuclei, dim=self.capacity, device=self.device,
                   inputs=[self.pos, self.vel, self.R, self.Rd, self.Rdd, self.R0, self.pg0, self.active, self.hlast,
                           self.p_old, self.p_new, self.u_s, self.gp_s, self.om_s, self.a_s, self.sigma, self.L, float(t),
                           float(dt), float(c.rtol), float(c.atol_radius), float(c.atol_velocity), int(c.max_substeps)],
-                  outputs=[self.ext, self.counters, self.substeps])
+                  outputs=[self.ext, self.counters, self.substeps, self.omega])
         wp.launch(k.confine_nuclei, dim=self.capacity, device=self.device,
                   inputs=[self.pos, self.vel, self.R, self.active, self._lo, self._hi, self._sides, self.onplane],
                   outputs=[self.counters])
@@ -207,9 +209,14 @@ class NucleiSolver:
                   inputs=[q, w, self.field, view.nmat, self._h, float(self.cfg.alpha_max)], outputs=[rhs])
 
     def max_dt(self) -> float:
-        """dt <= max_volume_change R / (3 |dR/dt|) (from the last prepare)."""
+        """dt <= max_volume_change R / (3 |dR/dt|) (from the last prepare) and dt <= coupling_cfl / omega_c (from
+        the last step): the bubbles respond to the pressure of the step they are in and the fluid to their volume
+        rate of the step before, a lag that drives the in-phase bubble-liquid oscillation unstable when the flow
+        step does not resolve it (observed at omega_c dt ~ 0.86, alpha = 1e-3, cases/nuclei_sound_speed.py)."""
         r = float(self.rate.numpy()[0])
-        return self.cfg.max_volume_change / (3.0 * r) if r > 0 else math.inf
+        om = float(self.omega.numpy()[0])
+        dt = self.cfg.max_volume_change / (3.0 * r) if r > 0 else math.inf
+        return min(dt, self.cfg.coupling_cfl / om) if om > 0 else dt
 
     def take_counters(self) -> tuple[int, int]:
         """(sub-step cap hits, removals) since the last call."""

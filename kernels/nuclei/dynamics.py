@@ -111,7 +111,8 @@ def build(real, ns) -> None:
                     p_old: wp.array(dtype=f64), p_new: wp.array(dtype=f64), u_s: wp.array(dtype=wp.vec3d),
                     gp_s: wp.array(dtype=wp.vec3d), om_s: wp.array(dtype=wp.vec3d), a_s: wp.array(dtype=f64),
                     sigma: wp.array(dtype=f64), L: Liquid, t0: f64, dt: f64, rtol: f64, atol_r: f64, atol_v: f64, cap: int,
-                    ext: wp.array2d(dtype=f64), counters: wp.array(dtype=wp.int32), substeps: wp.array(dtype=wp.int32)):
+                    ext: wp.array2d(dtype=f64), counters: wp.array(dtype=wp.int32), substeps: wp.array(dtype=wp.int32),
+                    omega: wp.array(dtype=f64)):
         """Dormand-Prince 5(4) from t0 to t0 + dt, error norm max over components of |err| / (atol + rtol |y|)
         (R, dR/dt with atol_r and atol_r/h... see NucleiSolver); after ``cap`` tries the rest of the interval
         is taken in 8 uncontrolled steps and counters[0] counts the bubble.  ext[b] = (t, R) of the first
@@ -224,6 +225,14 @@ def build(real, ns) -> None:
         if forced == 0:
             hlast[b] = h
         substeps[b] = tries
+        # omega_c^2 = 3 (k p_g + alpha rho c^2) / (rho R^2): the in-phase oscillation of the bubbles and the liquid
+        # that they compress (the upper cut-off of the bubbly-liquid stop band; alpha the sampled void fraction,
+        # own share included); the lagged explicit coupling must resolve it (NucleiSolver.max_dt); float max:
+        # order-independent
+        pgas = g0 * wp.pow(r0 / y.R, f64(3.0) * L.k)
+        alc = wp.clamp(a_s[b], f64(0.0), f64(0.5))
+        om2 = f64(3.0) * (L.k * pgas + alc * L.rho * L.c * L.c) / (L.rho * y.R * y.R)
+        wp.atomic_max(omega, 0, wp.sqrt(om2))
 
     @wp.kernel(module=M, enable_backward=False)
     def confine_nuclei(pos: wp.array(dtype=wp.vec3d), vel: wp.array(dtype=wp.vec3d), R: wp.array(dtype=f64),

@@ -1,0 +1,69 @@
+"""Summary analyses of the nuclei module on plain arrays (no Case): low-frequency sound speed of a bubbly
+liquid, pulse arrival times, per-shell statistics of a bubble cloud."""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+
+def bubble_stiffness(k: float, pg0, sigma: float, R0):
+    """Quasi-static bulk modulus of one nucleus, K_b = -V dp_B/dV at R0 [Pa].
+
+    p_B = p_g0 (R0/R)^(3k) + p_v - 2 sigma / R gives dp_B/dR = -3 k p_g0 / R0 + 2 sigma / R0^2 at R0, and
+    dV/V = 3 dR/R, so K_b = k p_g0 - 2 sigma / (3 R0); p_g0 = p_eq + 2 sigma / R0 - p_v (the model's own gas
+    pressure).  In the low-frequency limit the liquid pressure equals p_B (no inertia, no damping)."""
+    return k * np.asarray(pg0) - 2.0 * sigma / (3.0 * np.asarray(R0))
+
+
+def low_frequency_speed(alpha: float, rho_l: float, c_l: float, K_gas: float) -> float:
+    """omega -> 0 limit of the linear theory (Commander & Prosperetti 1989; Wood 1930 with K_gas = k p):
+    1 / (rho_m c^2) = (1 - alpha) / (rho_l c_l^2) + alpha / K_gas, rho_m = (1 - alpha) rho_l (gas mass
+    neglected) [m/s]."""
+    comp = (1.0 - alpha) / (rho_l * c_l * c_l) + alpha / K_gas
+    return 1.0 / math.sqrt((1.0 - alpha) * rho_l * comp)
+
+
+def peak_time(t: np.ndarray, p: np.ndarray) -> float:
+    """Time of the maximum of a sampled signal, refined by the parabola through the largest sample and its
+    neighbours [s] (NaN if the maximum sits at an end)."""
+    t, p = np.asarray(t, float), np.asarray(p, float)
+    ok = np.isfinite(p)
+    t, p = t[ok], p[ok]
+    i = int(np.argmax(p))
+    if i == 0 or i == len(p) - 1:
+        return math.nan
+    t0, t1, t2 = t[i - 1: i + 2]
+    p0, p1, p2 = p[i - 1: i + 2]
+    # vertex of the parabola through three (possibly unevenly spaced) points
+    num = (t1 - t0) ** 2 * (p1 - p2) - (t1 - t2) ** 2 * (p1 - p0)
+    den = (t1 - t0) * (p1 - p2) - (t1 - t2) * (p1 - p0)
+    return float(t1 - 0.5 * num / den) if den != 0 else float(t1)
+
+
+def pulse_centroid(t: np.ndarray, p: np.ndarray, base: float, floor: float = 0.02) -> float:
+    """Time centroid int t (p - base) dt / int (p - base) dt of the pulse around the sampled maximum [s],
+    over the contiguous samples where p - base >= floor * (max - base) (trapezoids).
+
+    For a linear medium the centroid delay between two stations is d(arg P)/d omega at omega = 0: the
+    omega -> 0 group delay, which equals the distance over the low-frequency limit of the phase speed; dispersion
+    and attenuation (both O(omega^2) there) do not move it.  The floor cuts the record off where it only holds
+    round-off and late reflections."""
+    t, q = np.asarray(t, float), np.asarray(p, float) - base
+    ok = np.isfinite(q)
+    t, q = t[ok], q[ok]
+    i = int(np.argmax(q))
+    lim = floor * q[i]
+    a = i
+    while a > 0 and q[a - 1] >= lim:
+        a -= 1
+    b = i
+    while b < len(q) - 1 and q[b + 1] >= lim:
+        b += 1
+    if a == 0 or b == len(q) - 1:
+        return math.nan  # the pulse is not complete in the record
+    tt, qq = t[a: b + 1], q[a: b + 1]
+    return float(np.trapezoid(tt * qq, tt) / np.trapezoid(qq, tt))
+
+
+__all__ = ["bubble_stiffness", "low_frequency_speed", "peak_time", "pulse_centroid"]
