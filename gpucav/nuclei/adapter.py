@@ -214,6 +214,8 @@ class NucleiModule:
             out["liquid_mass_error"] = (float(np.nanmax(np.abs(e))), "1")
         if self.cfg.report == NucleiReport.SOUND_SPEED:
             out.update(self.sound_speed_report(series))
+        if self.cfg.report == NucleiReport.CLOUD and n:
+            out.update(self.cloud_report())
         if self.cfg.reference_ode and n:
             ref = self.reference_ode(float(s.R0.numpy()[0]), float(s.pg0.numpy()[0]))
             for key, mine, theirs in (("R_max_error", ext[0, 1], ref[1]), ("t_min_error", ext[0, 2], ref[2]),
@@ -264,6 +266,35 @@ class NucleiModule:
         return {"sound_speed": (float(measured), "m/s"), "reference_speed": (ref, "m/s"), "wood_speed": (wood, "m/s"),
                 "void_fraction": (a, "1"), "sound_speed_error": ((measured - ref) / ref, "1"),
                 "sound_speed_peak": (float(peak), "m/s"), "pulse_centroid_0": (c0, "s"), "pulse_centroid_1": (c1, "s")}
+
+    def cloud_report(self) -> dict[str, tuple[float, str]]:
+        """Per radial shell of the cloud (``shells`` of equal thickness out to cloud_radius about cloud_center):
+        nuclei count, mean time of the first collapse (first minimum of R after the first maximum), its spread,
+        and the mean peak gas pressure p_g0 (R0 / R_min)^(3k) at that minimum; fraction collapsed; against the
+        isolated bubble (the ODE of reference_ode at p_enc = driving) of the mean R0.  Shell 0 is the centre."""
+        s, cfg = self.solver, self.cfg
+        n = s.used
+        pos, ext = s.pos.numpy()[:n], s.ext.numpy()[:n]
+        R0, pg0 = s.R0.numpy()[:n], s.pg0.numpy()[:n]
+        # radius of the seeded position is not stored: the nuclei barely move over a collapse, use the current one
+        r = np.linalg.norm(pos - np.asarray(cfg.cloud_center), axis=1)
+        rc = cfg.cloud_radius if cfg.cloud_radius > 0 else float(r.max()) * (1 + 1e-9)
+        shell = np.minimum((r / rc * cfg.shells).astype(int), cfg.shells - 1)
+        done = (ext[:, 4] != 0) & (ext[:, 5] > 0) & (ext[:, 2] > ext[:, 0])  # a first minimum after the first maximum
+        p_peak = np.where(done, pg0 * (R0 / np.where(done, ext[:, 3], R0)) ** (3 * cfg.polytropic_k), np.nan)
+        ref = self.reference_ode(float(R0.mean()), float(pg0.mean()))
+        ref_p = float(pg0.mean() * (R0.mean() / ref[3]) ** (3 * cfg.polytropic_k))
+        out = {"reference_collapse_time": (ref[2], "s"), "reference_peak_pressure": (ref_p, "Pa"),
+               "reference_R_max": (ref[1], "m"), "collapsed_fraction": (float(done.mean()), "1")}
+        for k in range(cfg.shells):
+            m = (shell == k) & done
+            cnt = float((shell == k).sum())
+            out[f"shell{k}_count"] = (cnt, "1")
+            out[f"shell{k}_collapse_time"] = (float(ext[m, 2].mean()) if m.any() else math.nan, "s")
+            out[f"shell{k}_collapse_time_spread"] = (float(ext[m, 2].std()) if m.any() else math.nan, "s")
+            out[f"shell{k}_peak_pressure"] = (float(np.nanmean(p_peak[m])) if m.any() else math.nan, "Pa")
+            out[f"shell{k}_R_max"] = (float(ext[m, 1].mean()) if m.any() else math.nan, "m")
+        return out
 
     def reference_ode(self, R0: float, pg0: float) -> tuple[float, float, float, float]:
         """(t_Rmax, R_max, t_min, R_min) of gpucav.bubble's Keller-Herring/Miksis ODE at p_enc = driving(t)."""
