@@ -4,7 +4,7 @@ PYTHON ?= python3
 VENV   ?= .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.gpucav-installed
-DEMO_CASE ?= fig02_spherical_bubble
+DEMO_CASE ?= cleaning_demo
 PYTEST_ARGS ?=
 
 .PHONY: demo test test-all bench clean-runs

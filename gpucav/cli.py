@@ -109,6 +109,8 @@ def cmd_run(a) -> int:
     for k, v in res.summary.items():
         val = "nan" if v["value"] is None else f"{v['value']:.6g}"
         print(f"  {k:<{width}}  {val} {v['unit']}")
+    if res.report:
+        print("\n" + res.report, end="")
     return 0
 
 

@@ -14,6 +14,7 @@ from . import __version__
 from .config import Case
 from .io import atomic, h5
 from .io.vtk import PvdWriter
+from .report import cleaning_report
 from .schema import ConfigError
 from .contracts import BlowUp
 from .simulation import Simulation, build_simulation
@@ -29,6 +30,7 @@ class RunResult:
     out_dir: Path
     summary: dict[str, dict]
     sim: Simulation
+    report: str | None = None  # the cleaning report's text (fluid.report = 'cleaning'), also in report.md
 
 
 def git_hash() -> str | None:
@@ -126,7 +128,11 @@ def run_case(case: Case, out_dir: str | Path, device, *, restart: str | Path | N
             fn = getattr(m, "plots", None)
             if fn is not None:
                 fn(out, series)
-    return RunResult(out, summary, sim)
+    text = None
+    if case.fluid is not None and case.fluid.report.value == "cleaning" and sim.particles is not None \
+            and sim.coating is not None:
+        text = cleaning_report(out, sim, summary, series, plots=case.output.plots)
+    return RunResult(out, summary, sim, text)
 
 
 def _num(v):

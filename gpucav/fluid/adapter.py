@@ -223,6 +223,26 @@ class FluidModule:
             out.update(riemann_1d(self))
         if self.cfg.report.value == "jet":
             out.update(jet_report(self))
+        if self.cfg.report.value == "cleaning" and self.wall is not None:
+            out.update(self._cleaning_summary())
+        return out
+
+    def _cleaning_summary(self) -> dict[str, tuple[float, str]]:
+        """report 'cleaning': the peak of the wall impulse map int (p - p_ref) dt and where the peak
+        pressure and impulse sit on the wall (2D: the wall coordinate; 3D: distance from the origin)."""
+        maps = self.wall.maps()
+        out: dict[str, tuple[float, str]] = {}
+        for key, name in (("impulse", "peak_wall_impulse"), ("peak", "peak_wall_pressure")):
+            m = np.asarray(maps[key])
+            k = int(np.argmax(m))
+            if key == "impulse":
+                out[name] = (float(m.reshape(-1)[k]), "Pa s")
+            if len(self.wall.coords) == 1:
+                where = abs(float(self.wall.coords[0][k]))
+            else:  # (n_t1, n_t0) storage: row index is the second transverse axis
+                i1, i0 = np.unravel_index(k, m.shape)
+                where = math.hypot(float(self.wall.coords[0][i0]), float(self.wall.coords[1][i1]))
+            out[f"r_{name}"] = (where, "m")
         return out
 
     # --------------------------------------------------------- checkpoints

@@ -83,6 +83,9 @@ class Report(str, enum.Enum):
     NONE = "none"
     RIEMANN_1D = "riemann_1d"  # 1D tube (background | first layer): p_star, u_star, L1_density_error, convergence_order
     JET = "jet"  # nozzle jet (gpucav/fluid/jetstats.py): centreline decay, spreading, wall-jet profiles, wall shear
+    # cleaning run (fluid + particles + coating): peak_wall_impulse and where the wall peaks sit; the runner
+    # writes the cleaning report (gpucav/report.py: report.md, cleaning_report.png, terminal)
+    CLEANING = "cleaning"
 
 
 AXIS_NAMES = ("x", "y", "z")
@@ -346,6 +349,8 @@ class FluidConfig:
             p.append("probes.wall_shear: needs a 2d/3d grid with a wall side (probes.wall_side or a wall boundary)")
         if self.report == Report.JET and not any(b.kind(s) == Boundary.NOZZLE for s in SIDES[: 2 * d]):
             p.append("report: 'jet' needs a 'nozzle' side")
+        if self.report == Report.CLEANING and (d < 2 or wall_side(self) is None):
+            p.append("report: 'cleaning' needs a 2d/3d grid with a wall side (the wall maps it reports)")
         if self.probes.wall_side is not None and self.probes.wall_side not in SIDES[: 2 * d]:
             p.append(f"probes.wall_side: must be one of {', '.join(SIDES[:2 * d])}, got {self.probes.wall_side!r}")
         return p
