@@ -64,7 +64,7 @@ def stage_kernels_for(real, nmat: int, dim: int) -> SimpleNamespace:
 def jet_kernels_for(real) -> SimpleNamespace:
     """Nozzle ghost cells and wall-shear maps (kernels/fluid/jet.py), a Warp module of their own so that the
     cases without them neither compile them nor change the other modules' code."""
-    ns = SimpleNamespace(real=real, module=f"gpucav_fluid_jet_{real.__name__}")
+    ns = SimpleNamespace(real=real, module=f"gpucav_fluid_jet_{real.__name__}", side_cell=kernels_for(real).side_cell)
     jet.build(real, ns)
     return ns
 

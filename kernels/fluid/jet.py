@@ -133,21 +133,7 @@ def build(real, ns) -> None:
         if dim > 2:
             w[2 * n + b1, gk, gj, gi] = real(2.0) * strain * d1 - w[2 * n + b1, sk, sj, si]
 
-    @wp.func
-    def cell_index(axis: int, index: int, t0: int, t1: int, hx: int, hy: int, hz: int):
-        i = t0 + hx
-        j = t1 + hy
-        k = hz
-        if axis == 0:
-            i = index
-            j = t0 + hy
-            k = t1 + hz
-        elif axis == 1:
-            j = index
-            k = t1 + hz
-        else:
-            k = index
-        return i, j, k
+    cell_index = ns.side_cell  # the (i, j, k) of a wall-side cell, shared with the main fluid module (eos.py)
 
     @wp.kernel(module=ns.module, enable_backward=False)
     def accumulate_wall_shear(w: Arr, visc: Vec, nmat: int, dim: int, axis: int, side: int, halo: int, ncell: int,
