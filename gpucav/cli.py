@@ -1,7 +1,8 @@
-"""Command line: ``gpucav run | show | list | bench | info``.
+"""Command line: ``gpucav run | sweep | show | list | bench | info``.
 
 Exit codes: 0 success, 2 bad input (nothing written), 3 the run blew up
-(a checkpoint is written), 1 anything unexpected.
+(a checkpoint is written; for a sweep: some point blew up or failed, the others ran
+and the table is written), 1 anything unexpected.
 """
 from __future__ import annotations
 
@@ -17,6 +18,7 @@ from .device import DeviceError, DeviceKind, info, select
 from .io.atomic import write_json
 from .runner import run_case, version_string
 from .schema import ConfigError, flat_paths
+from .sweep import run_sweep
 
 EXIT_BAD_INPUT = 2
 EXIT_BLOWUP = 3
@@ -51,6 +53,27 @@ def _parser() -> argparse.ArgumentParser:
     r.add_argument("--restart", default=None, metavar="CHECKPOINT", help="continue from an HDF5 checkpoint")
     r.add_argument("--no-progress", action="store_true", help="no progress bar")
     r.add_argument("-v", "--verbose", action="store_true")
+    sw = sub.add_parser("sweep", help="a parameter study: the cartesian product of --grid values, one run per point",
+                        description="Each point runs into DIR/point_XXXX (resumable: a point with a summary.json is "
+                                    "skipped); DIR/sweep.csv and sweep.h5 tabulate every point's summary, and "
+                                    "DIR/sweep_map_KEY.png maps --map KEY when two grid keys are numeric.")
+    sw.add_argument("case", help="case name (see `gpucav list`) or path to a case .py file")
+    sw.add_argument("--grid", dest="grid", action="append", default=[], metavar="key=v1,v2,...",
+                    help="a grid axis (repeatable; the first varies slowest): a --set path "
+                         "(--grid bubble.R0=5e-6,1e-5) or param:NAME for a make_case parameter "
+                         "(--grid param:standoff=0.5,1.0); commas inside [...] do not split")
+    sw.add_argument("--set", dest="sets", action="append", default=[], metavar="a.b=value",
+                    help="override a case field for every point (repeatable)")
+    sw.add_argument("--param", dest="params", action="append", default=[], metavar="name=value",
+                    help="a make_case parameter for every point (repeatable)")
+    sw.add_argument("--workers", type=int, default=None,
+                    help="worker processes (default: one per GPU on CUDA, each seeing its own CUDA_VISIBLE_DEVICES; "
+                         "1 on the CPU, which runs in this process)")
+    sw.add_argument("--out", default=None, help="sweep directory (default: runs/CASE_sweep)")
+    sw.add_argument("--device", default="auto", help="auto | cpu | cuda (default: cuda when present)")
+    sw.add_argument("--map", dest="map_key", default=None, metavar="KEY",
+                    help="the summary key mapped over the two numeric grid keys (default: the first summary key)")
+    sw.add_argument("-v", "--verbose", action="store_true")
     sh = sub.add_parser("show", help="print the resolved case (after --set / --param) as dotted --set paths")
     sh.add_argument("case", help="case name or path to a case .py file")
     sh.add_argument("--set", dest="sets", action="append", default=[], metavar="a.b=value")
@@ -112,6 +135,19 @@ def cmd_run(a) -> int:
     if res.report:
         print("\n" + res.report, end="")
     return 0
+
+
+def cmd_sweep(a) -> int:
+    try:
+        res = run_sweep(a.case, a.grid, sets=a.sets, params=a.params, out_dir=a.out, device=a.device,
+                        workers=a.workers, map_key=a.map_key)
+    except ConfigError as e:
+        return _bad(_problems(e))
+    print(f"{len(res.rows)} points: {res.ran} run, {res.skipped} already done, {res.failed} failed; "
+          + ", ".join(str(f) for f in res.files))
+    if res.map_note:
+        print(res.map_note)
+    return EXIT_BLOWUP if res.failed else 0
 
 
 def cmd_show(a) -> int:
@@ -182,7 +218,7 @@ def main(argv: list[str] | None = None) -> int:
     a = _parser().parse_args(argv)
     logging.basicConfig(level=logging.INFO if getattr(a, "verbose", False) else logging.WARNING,
                         format="%(levelname)s %(name)s: %(message)s")
-    return {"run": cmd_run, "show": cmd_show, "list": cmd_list, "bench": cmd_bench, "info": cmd_info}[a.command](a)
+    return {"run": cmd_run, "sweep": cmd_sweep, "show": cmd_show, "list": cmd_list, "bench": cmd_bench, "info": cmd_info}[a.command](a)
 
 
 if __name__ == "__main__":  # pragma: no cover
