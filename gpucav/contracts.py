@@ -114,6 +114,21 @@ class FluidView(Protocol):
 SourceHook = Callable[[FluidView, Any, Any, float, Any], None]
 
 
+def add_source(fluid: FluidView, hook: SourceHook) -> None:
+    """Install ``hook`` on ``fluid`` after any hook already there (both run, in installation order), so that
+    two coupled modules (nuclei and particles) never silently replace each other's sources."""
+    before = fluid.source
+    if before is None:
+        fluid.source = hook
+        return
+
+    def both(view, q, w, t, rhs):
+        before(view, q, w, t, rhs)
+        hook(view, q, w, t, rhs)
+
+    fluid.source = both
+
+
 
 #: ``field(points)`` of a hand-off state: ``points`` (n, 2) of (r, z) in the liquid [m] ->
 #: ``(u_r, u_z, p)``, three (n,) arrays [m/s, m/s, Pa] of the potential flow there.
@@ -158,4 +173,4 @@ class HandoffState:
     jet_velocity_rim: float = float("nan")  # eq. 33 over the volume closed at the rim [m/s]
 
 
-__all__ = ["BlowUp", "Module", "WallLoad", "FluidView", "SourceHook", "HandoffState", "LiquidField"]
+__all__ = ["BlowUp", "Module", "WallLoad", "FluidView", "SourceHook", "add_source", "HandoffState", "LiquidField"]

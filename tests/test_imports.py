@@ -179,3 +179,17 @@ def test_every_package_is_listed_in_pyproject():
     listed = set(tomllib.loads((ROOT / "pyproject.toml").read_text())["tool"]["setuptools"]["packages"])
     found = {m for m, p in module_files().items() if p.name == "__init__.py"}
     assert found <= listed, f"packages not in pyproject.toml: {sorted(found - listed)}"
+
+
+def test_add_source_chains_hooks_in_order():
+    """Two coupled modules on one fluid: both sources run, the first installed first (none is replaced)."""
+    from types import SimpleNamespace
+
+    from gpucav.contracts import add_source
+
+    calls = []
+    fluid = SimpleNamespace(source=None)
+    add_source(fluid, lambda *a: calls.append("nuclei"))
+    add_source(fluid, lambda *a: calls.append("particles"))
+    fluid.source(fluid, None, None, 0.0, None)
+    assert calls == ["nuclei", "particles"]

@@ -9,7 +9,7 @@ from scipy.integrate import solve_ivp
 
 from ..bubble import BubbleParams, keller_herring_accel
 from ..config import Case
-from ..contracts import BlowUp
+from ..contracts import BlowUp, add_source
 from ..driving import driving_pressure, driving_pressure_rate
 from ..grid import Grid
 from ..materials import density_from_pressure
@@ -125,7 +125,7 @@ class NucleiModule:
             raise ValueError("nuclei: the fluid grid differs from the one the nuclei were built for")
         self.view = view
         if self.cfg.two_way:
-            view.source = self.solver.source
+            add_source(view, self.solver.source)
 
     def sample_fluid(self, fluid) -> None:
         """Loop order, after the fluid step: read the fluid at the nuclei (coupling first if not yet coupled)."""
