@@ -8,9 +8,7 @@ sits in the uniform outer flow (shear parameter 0, as the caption says).
 """
 from __future__ import annotations
 
-import importlib.util
-import pathlib
-
+from gpucav.cases import sibling
 from gpucav.config import Case
 
 DESCRIPTION = "Fig. 16: fig03 bubble in a Blasius layer 5 m/s / 10 um, standoff 25 um (3D BEM; 15-60 um by script)"
@@ -24,11 +22,7 @@ def make_case(**overrides) -> Case:
 
 
 def _fig15():
-    spec = importlib.util.spec_from_file_location("_fig15_shear_thick",
-                                                  pathlib.Path(__file__).with_name("fig15_shear_thick.py"))
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
-    return mod
+    return sibling(__file__, "fig15_shear_thick")
 
 
 if __name__ == "__main__":

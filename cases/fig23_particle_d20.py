@@ -1,6 +1,7 @@
 """Fig. 23 (paper 4.3): Fig. 18 bubble 25 um above the wall, 13 um cube at d = 20 um (3D half domain)."""
-from gpucav.cases import apply_overrides
-from gpucav.particles.recipes import bubble_particle_case
+from gpucav.cases import apply_overrides, sibling
+
+bubble_particle_case = sibling(__file__, "_bubble_particle").bubble_particle_case
 
 DESCRIPTION = ("Fig. 23 (paper 4.3): Fig. 18 bubble 25 um above the wall, 13 um cube at d = 20 um (3D half domain); coarse CPU cells 2.5 um (5 across the cube), GPU: --param cell=0.8e-6")
 

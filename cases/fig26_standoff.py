@@ -1,6 +1,7 @@
 """Fig. 26 (paper 4.4): Fig. 18 bubble, 13 um cube at d = 10 um, standoff 20 um (--param standoff=25e-6 for the other run)."""
-from gpucav.cases import apply_overrides
-from gpucav.particles.recipes import bubble_particle_case
+from gpucav.cases import apply_overrides, sibling
+
+bubble_particle_case = sibling(__file__, "_bubble_particle").bubble_particle_case
 
 DESCRIPTION = ("Fig. 26 (paper 4.4): Fig. 18 bubble, 13 um cube at d = 10 um, standoff 20 um (--param standoff=25e-6 for the other run); coarse CPU cells 2.5 um (5 across the cube), GPU: --param cell=0.8e-6")
 

@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import difflib
+import functools
 import importlib.util
 import inspect
 import json
@@ -57,12 +58,33 @@ def load_module(name_or_path: str) -> ModuleType:
             hint = f" (did you mean '{close[0]}'?)" if close else ""
             raise ConfigError(f"case: '{name_or_path}' not found{hint}; available: {', '.join(cases) or 'none'}")
         p = cases[name_or_path]
-    spec = importlib.util.spec_from_file_location(f"gpucav_case_{p.stem}", p)
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
+    mod = _exec_file(p)
     if not callable(getattr(mod, "make_case", None)):
         raise ConfigError(f"case: {p} defines no make_case(**overrides)")
     return mod
+
+
+def _exec_file(p: Path) -> ModuleType:
+    spec = importlib.util.spec_from_file_location(f"gpucav_case_{p.stem}", p)
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod
+
+
+def sibling(case_file: str, stem: str) -> ModuleType:
+    """The file ``stem``.py beside ``case_file`` (a case or a shared ``_helper``), so that case files reuse each
+    other the same way in a clone and in an installed wheel."""
+    return _exec_file(Path(case_file).with_name(f"{stem}.py"))
+
+
+def renamed(base: ModuleType, name: str, description: str):
+    """``make_case`` of a case that is ``base``'s run under its own name: the same parameters (``--param``
+    and ``gpucav list -v`` see base's signature), the same Case but for name and description."""
+    @functools.wraps(base.make_case)
+    def make_case(**kwargs) -> Case:
+        return base.make_case(**kwargs).replace(name=name, description=description)
+
+    return make_case
 
 
 def apply_overrides(case: Case, overrides: dict[str, object] | None = None) -> Case:

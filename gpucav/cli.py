@@ -23,7 +23,9 @@ from .sweep import run_sweep
 EXIT_BAD_INPUT = 2
 EXIT_BLOWUP = 3
 
-BENCHES = ("fluid", "coating", "nuclei", "bem")
+#: benchmark name -> the module whose run_bench(device, **kw) it calls (imported only when asked for)
+BENCHES = {"fluid": "gpucav.fluid.bench", "coating": "gpucav.coating.bench", "nuclei": "gpucav.benches.nuclei",
+           "bem": "gpucav.bem.bench"}
 
 
 class _Version(argparse.Action):
@@ -196,7 +198,7 @@ def cmd_bench(a) -> int:
             except ValueError:
                 kwargs[k] = v
         try:
-            mod = importlib.import_module(f"gpucav.{a.what}.bench")
+            mod = importlib.import_module(BENCHES[a.what])
         except ModuleNotFoundError:
             raise ConfigError(f"bench: the {a.what} benchmark is not implemented yet") from None
         result = mod.run_bench(device, **kwargs)

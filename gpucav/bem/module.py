@@ -3,7 +3,6 @@ from __future__ import annotations
 
 import logging
 import math
-from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -15,8 +14,6 @@ from .jet import jet_state, kelvin_impulse_z, momentum_jet_velocity
 from .output import make_plots, surface_polydata
 from .physics import resolve_physics
 
-if TYPE_CHECKING:  # annotations only: the adapter reads the case duck-typed
-    from ..config import Case
 
 log = logging.getLogger(__name__)
 
@@ -38,7 +35,7 @@ class BemModule:
              "p_bubble": "Pa", "p_inf": "Pa", "p_wall": "Pa",
              "wall_gap": "m", "kelvin_impulse_z": "N s", "bem_dt": "s", "bem_steps": "1", "bem_stop": "1"}
 
-    def __init__(self, case: Case, device=None):
+    def __init__(self, case, device=None):
         self.case, self.cfg, self.device = case, case.bem, device
         b = self.cfg
         self.phys = resolve_physics(case)

@@ -5,7 +5,6 @@ import math
 
 import numpy as np
 
-from ..config import Case
 from ..driving import driving_pressure
 from ..io.plots import plot_bubble_history
 from .ode import SphericalBubble, rayleigh_time
@@ -17,7 +16,7 @@ class SphericalBubbleModule:
     name = "bubble"
     units = {"R": "m", "Rdot": "m/s", "p_inf": "Pa", "p_gas": "Pa", "p_wall": "Pa"}
 
-    def __init__(self, case: Case):
+    def __init__(self, case):
         self.case = case
         self.solver = SphericalBubble(case.bubble, case.liquid, case.driving)
 
@@ -64,6 +63,6 @@ class SphericalBubbleModule:
         return [plot_bubble_history(out_dir / "bubble_R_p.png", series, title=self.case.name)]
 
 
-def make_module(case: Case, device=None) -> SphericalBubbleModule:
+def make_module(case, device=None) -> SphericalBubbleModule:
     """The bubble ODE runs on the host whatever the device."""
     return SphericalBubbleModule(case)

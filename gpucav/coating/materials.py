@@ -35,12 +35,7 @@ import dataclasses
 import enum
 import math
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
-
 import numpy as np
-
-if TYPE_CHECKING:  # options.py imports this file (the enums below); only the annotation needs it
-    from .options import MaterialConfig
 
 
 class MaterialModel(str, enum.Enum):
@@ -166,7 +161,7 @@ _OPTIONAL_DEFAULTS = dict(jc_a=math.inf, jc_b=0.0, jc_n=1.0, jc_c=0.0, jc_m=1.0,
                           specific_heat=1000.0, g0=None, g_inf=None, tau=1.0)
 
 
-def resolve(cfg: "MaterialConfig") -> Constants:
+def resolve(cfg) -> Constants:
     """Merge preset and explicit fields; raise KeyError(name) for a missing constant."""
     base = dict(PRESETS[cfg.preset])
     for f in dataclasses.fields(cfg):

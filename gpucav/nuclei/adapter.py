@@ -8,7 +8,6 @@ import warp as wp
 from scipy.integrate import solve_ivp
 
 from ..bubble import BubbleParams, keller_herring_accel
-from ..config import Case
 from ..contracts import BlowUp, add_source
 from ..driving import driving_pressure, driving_pressure_rate
 from ..grid import Grid
@@ -71,7 +70,7 @@ class NucleiModule:
              "nuclei_collapses": "1", "nuclei_cap_hits": "1", "nuclei_R_min_over_R0": "1",
              "nuclei_liquid_mass_error": "1"}
 
-    def __init__(self, case: Case, device):
+    def __init__(self, case, device):
         self.case, self.cfg = case, case.nuclei
         cfg: NucleiConfig = self.cfg
         dev = device.warp if hasattr(device, "warp") else str(device)
@@ -355,7 +354,7 @@ class NucleiModule:
         return {"nuclei": cloud}
 
 
-def make_module(case: Case, device) -> NucleiModule:
+def make_module(case, device) -> NucleiModule:
     return NucleiModule(case, device)
 
 

@@ -11,7 +11,6 @@ import math
 
 import numpy as np
 
-from ..config import Case
 from ..contracts import BlowUp
 from ..io.plots import figure, save_figure
 from .coupling import FluidCoupling
@@ -24,7 +23,7 @@ class ParticlesModule:
 
     name = "particles"
 
-    def __init__(self, case: Case, device=None):
+    def __init__(self, case, device=None):
         self.case, self.cfg = case, case.particles
         c = self.cfg
         self.geometry = case.fluid.geometry.value if case.fluid is not None else "3d"
@@ -199,7 +198,7 @@ class ParticlesModule:
         return [save_figure(fig, out_dir / "particle_trajectory.png")]
 
 
-def make_module(case: Case, device=None) -> ParticlesModule:
+def make_module(case, device=None) -> ParticlesModule:
     """The bodies live on the host; the coupling kernels run on the fluid's device (see couple())."""
     return ParticlesModule(case, device)
 

@@ -1,4 +1,6 @@
-"""Case recipe shared by the bubble-particle cases (cases/fig21_*, fig23_*, fig26_*): paper sections 4.2-4.4.
+"""Case recipe shared by the bubble-particle cases cases/fig21_*, fig23_*, fig26_* (paper sections 4.2-4.4).
+
+The leading underscore keeps this helper out of `gpucav list`; the cases load it with gpucav.cases.sibling.
 
 The bubble of Fig. 18 (R0 = 10 um air at 1 MPa in Tillotson water at 0.1 MPa) centred ``standoff`` above
 the rigid wall z = 0, a cube of edge 13 um (density 2500 kg/m^3) on the wall at horizontal spacing ``d``
@@ -11,11 +13,11 @@ from __future__ import annotations
 
 import math
 
-from ..config import Case, DriveKind, DrivingPressure, LiquidConfig, OutputConfig, TimeConfig
-from ..fluid.options import (AxisConfig, Boundary, BoundaryConfig, Ellipsoid, FluidConfig, Geometry, InitialConfig,
+from gpucav.config import Case, DriveKind, DrivingPressure, LiquidConfig, OutputConfig, TimeConfig
+from gpucav.fluid.options import (AxisConfig, Boundary, BoundaryConfig, Ellipsoid, FluidConfig, Geometry, InitialConfig,
                              MaterialConfig, ProbeConfig, RegionState)
-from ..materials import Eos
-from .options import BodyConfig, ParticlesConfig, Shape
+from gpucav.materials import Eos
+from gpucav.particles.options import BodyConfig, ParticlesConfig, Shape
 
 R0 = 10e-6
 P_GAS = 1.0e6

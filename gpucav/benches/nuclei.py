@@ -21,8 +21,8 @@ import warp as wp
 from ..config import Case, LiquidConfig, Precision
 from ..fluid.adapter import make_module as make_fluid
 from ..fluid.options import AxisConfig, Boundary, BoundaryConfig, FluidConfig, Geometry, InitialConfig, MaterialConfig, RegionState
-from .adapter import make_module as make_nuclei
-from .options import NucleiConfig, SeedRegion, SizeConfig
+from ..nuclei.adapter import make_module as make_nuclei
+from ..nuclei.options import NucleiConfig, SeedRegion, SizeConfig
 
 
 def bench_case(n: int, count: int, precision: str, kernel_width: float) -> Case:
