@@ -119,6 +119,8 @@ class Simulation:
             if self.step_count >= self.case.time.max_steps:
                 raise BlowUp("simulation", self.step_count, self.t, "-", "max_steps reached")
             live = self.active()
+            if self._advance_fluid_on_device(live, t_end, tol):
+                continue
             dt = min([self.case.time.dt_max, t_end - self.t, self.events.next_time() - self.t]
                      + [m.max_dt(self.t) for m in live])
             if not (dt > 0 and math.isfinite(dt)):
@@ -132,6 +134,25 @@ class Simulation:
             if self.on_progress is not None:
                 self.on_progress(self.t)
             self._fire_events(tol)
+
+    def _advance_fluid_on_device(self, live: list[Any], t_end: float, tol: float) -> bool:
+        """When the fluid alone advances and keeps dt on the device (fluid.clock, FluidModule.clock_ready): up
+        to fluid.graph_steps steps with the same dt and stop rule as this loop's, one host sync; False: step here."""
+        f = self.fluid
+        if f is None or live != [f] or not f.clock_ready():
+            return False
+        tc = self.case.time
+        n, bad_dt = f.advance_clocked(self.t, t_end, self.events.next_time(), tc.dt_max, tol,
+                                      tc.max_steps - self.step_count)
+        if n:
+            self.t = f.state.t  # the host loop's t += dt, in the same float64 order
+            self.step_count += n
+            if self.on_progress is not None:
+                self.on_progress(self.t)
+            self._fire_events(tol)
+        if bad_dt is not None:
+            raise BlowUp("simulation", self.step_count, self.t, "-", f"time step {bad_dt!r}")
+        return n > 0
 
     def _step(self, live: list[Any], dt: float) -> None:
         """One coupled step in physical order."""

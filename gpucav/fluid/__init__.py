@@ -6,11 +6,11 @@ options, no Case); adapter.py: the loop's Module (``make_module(case, device)``)
 """
 from __future__ import annotations
 
-from .options import (AxisConfig, Boundary, BoundaryConfig, Ellipsoid, FluidConfig, Geometry, InitialConfig, Layer,
+from .options import (AxisConfig, Boundary, BoundaryConfig, Clock, Ellipsoid, FluidConfig, Geometry, InitialConfig, Layer,
                       Limiter, MaterialConfig, ProbeConfig, Profile, RegionState, Report, Riemann, TimeScheme,
                       WallPressure, check_case, wall_side)
 
 
-__all__ = ["AxisConfig", "Boundary", "BoundaryConfig", "Ellipsoid", "FluidConfig", "Geometry", "InitialConfig",
+__all__ = ["AxisConfig", "Boundary", "BoundaryConfig", "Clock", "Ellipsoid", "FluidConfig", "Geometry", "InitialConfig",
            "Layer", "Limiter", "MaterialConfig", "ProbeConfig", "Profile", "RegionState", "Report", "Riemann",
            "TimeScheme", "WallPressure", "check_case", "wall_side"]

@@ -13,7 +13,7 @@ from .boundaries import p_inf
 from .events import EventStats
 from .collapse import collapse_peaks
 from .handoff import HandoffReport, first_impact_peak, gas_reference_density, handoff_conserved, material_roles
-from .options import SIDES, Boundary, Report, wall_side
+from .options import SIDES, Boundary, Clock, Report, wall_side
 from .probes import WallMaps, WallShearMaps, probe_cells
 from .jetstats import jet_plots, jet_report, near_wall_radial_velocity, wall_history_row
 from .pressure_field import PressureField
@@ -109,6 +109,30 @@ class FluidModule:
     def max_dt(self, t: float) -> float:
         dt = self.solver.max_dt(self.case.time.cfl)
         return dt if self.events is None else min(dt, self.events.max_dt(t))  # the twin steps with this run
+
+    def clock_ready(self) -> bool:
+        """True when the next steps may run on the device clock (gpucav.simulation uses advance_clocked for
+        stretches where only the fluid advances): fluid.clock 'device', no per-step host work in this module
+        (wall / shear maps, event statistics) and nothing in the solver that needs the host's dt."""
+        return (self.cfg.clock == Clock.DEVICE and self.wall is None and self.shear is None and self.events is None
+                and self.solver.clock_blocker() is None)
+
+    def advance_clocked(self, t: float, t_end: float, t_event: float, dt_max: float, tol: float,
+                        max_steps: int) -> tuple[int, float | None]:
+        """Up to fluid.graph_steps steps from t with eq. 22 dt on the device, clipped to t_end and the next
+        output event t_event exactly as the host loop clips (FluidSolver.advance_on_clock); the state check
+        runs once at the end.  Returns (steps taken, the dt that was not finite and positive or None)."""
+        self.state.t = t
+        self.state, self.spare, n, bad_dt = self.solver.advance_on_clock(
+            self.state, self.spare, t=t, t_end=t_end, t_event=t_event, dt_max=dt_max, tol=tol,
+            cfl=self.case.time.cfl, max_steps=max_steps, graph_steps=self.cfg.graph_steps)
+        self._prim = None
+        if n:
+            bad = self.solver.find_bad_cell(self.state.q)
+            if bad is not None:
+                raise BlowUp("fluid", self.state.step, self.state.t, f"cell (i, j, k) = {bad}",
+                             "non-finite value or negative partial density")
+        return n, bad_dt
 
     def step(self, t: float, dt: float) -> None:
         self.solver.step(self.state, self.spare, dt)

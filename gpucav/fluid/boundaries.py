@@ -166,6 +166,18 @@ class Boundaries:
         grid_vals = vals.reshape(want).T if len(want) == 2 else vals.reshape(arr.shape)
         arr.assign(((-1.0 if hi else 1.0) * grid_vals).astype(self.solver.np_real))
 
+    def time_dependent(self) -> str | None:
+        """Why the ghost fills depend on the time (None: they do not): then a step needs its stage times on the
+        host and the device clock (FluidSolver.advance_on_clock) is not used."""
+        if self.ff_memory:
+            return "the far-field radiation condition (boundaries.far_field_origin) integrates its memory in time"
+        if self.nozzle_sides:
+            return "a nozzle side (ramp and disturbances follow t)"
+        kind = getattr(self.driving, "kind", None)
+        if kind is not None and kind.value != "constant" and any(k == Boundary.FAR_FIELD for *_x, k, _c in self.sides):
+            return f"a far-field side with a '{kind.value}' driving pressure p_inf(t)"
+        return None
+
     def transverse_shape(self, axis: int) -> tuple[int, int]:
         """(n_t1, n_t0) of a wall map normal to ``axis`` (interior cells of the other two axes)."""
         nk, nj, ni = self.solver.grid.interior_shape

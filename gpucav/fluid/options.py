@@ -48,6 +48,13 @@ class TimeScheme(str, enum.Enum):
     SSP_RK3 = "ssp_rk3"
 
 
+class Clock(str, enum.Enum):
+    """Where the eq. 22 time step and the simulated time live (gpucav/fluid/solver.py, kernels/fluid/clock.py)."""
+
+    DEVICE = "device"  # on the device wherever the case allows (fluid-only stretches, time-independent sides): no host sync per step
+    HOST = "host"  # every step's dt on the host (one host round trip per step)
+
+
 class Boundary(str, enum.Enum):
     EXTRAPOLATION = "extrapolation"  # zero-gradient outflow
     WALL = "wall"  # rigid slip wall (mirror); the wall-pressure map is taken here
@@ -315,7 +322,9 @@ class FluidConfig:
     alpha_min: float = 1.0e-8  # volume fraction of an absent material [-]
     relax_iterations: int = 12  # cap on Newton iterations of the pressure relaxation [-]
     relax_tolerance: float = 1.0e-10  # relative pressure tolerance of the relaxation [-]
-    check_every: int = 1  # NaN / negativity check every this many steps [-]
+    check_every: int = 1  # NaN / negativity check every this many steps [-] (device clock: after every graph_steps run)
+    clock: Clock = Clock.DEVICE  # dt on the device ('device', where the case allows it) or on the host every step
+    graph_steps: int = 16  # device clock: steps per host round trip (one CUDA graph of this many steps on CUDA) [-]
     report: Report = Report.NONE
     boundaries: BoundaryConfig = field(default_factory=BoundaryConfig)
     initial: InitialConfig = field(default_factory=InitialConfig)
@@ -345,6 +354,7 @@ class FluidConfig:
         p += in_range(self.relax_iterations, "relax_iterations", 1, 100)
         p += in_range(self.relax_tolerance, "relax_tolerance", 1e-15, 1e-3)
         p += in_range(self.check_every, "check_every", 1, 1_000_000)
+        p += in_range(self.graph_steps, "graph_steps", 1, 100_000)
         n = len(self.materials)
         states = [("initial.background", self.initial.background)]
         states += [(f"initial.layers[{i}].state", L.state) for i, L in enumerate(self.initial.layers)]

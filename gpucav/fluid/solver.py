@@ -21,6 +21,7 @@ from ..grid import Grid
 from .. import parallel
 from ..parallel import Decomposition, HaloExchange
 from ..kernels.fluid import kernels_for, stage_kernels_for
+from ..kernels.fluid.clock import BAD, BAD_DT, CFL, CLOCK_SIZE, DT, DT_MAX, STEPS, T, T_END, T_EVENT, TOL, VISC
 from ..materials import MieGruneisen, material_table
 from .boundaries import Boundaries
 from .initial import initial_conserved, inflow_primitives
@@ -88,6 +89,10 @@ class FluidSolver:
         self.stages = [wp.zeros((self.nvar,) + shp, dtype=real, device=dev) for _ in range(2)]
         self.counters = wp.zeros(len(self.k.COUNTERS), dtype=wp.int32, device=dev)
         self._rate = wp.zeros(1, dtype=real, device=dev)
+        self._nu_rate = wp.zeros(1, dtype=real, device=dev)
+        #: the device clock (kernels/fluid/clock.py): t, dt, stop times, CFL, steps taken, blow-up flag (float64)
+        self.clock = wp.zeros(CLOCK_SIZE, dtype=wp.float64, device=dev)
+        self._graphs: dict = {}  # CUDA graphs of K device-clock steps, by (input array, spare array, K)
         self._bad = wp.zeros(3, dtype=wp.int32, device=dev)
         self.limiter = LIMITER_CODES[cfg.limiter]
         self.riemann = RIEMANN_CODES[cfg.riemann]
@@ -154,11 +159,11 @@ class FluidSolver:
                           self.real(self.relax_tolerance), self.real(np.finfo(self.np_real).eps), *g.halos],
                   outputs=[q, self.counters])
 
-    def update_primitives(self, q, t: float) -> None:
-        """self.w = primitives of q, ghost cells filled for time t."""
+    def update_primitives(self, q, t: float, clock: bool = False) -> None:
+        """self.w = primitives of q, ghost cells filled for time t (clock: not on an idle device-clock step)."""
         g = self.grid
         wp.launch(self.ks.compute_primitives, dim=g.interior_shape, device=self.device,
-                  inputs=[q, self.mat, *g.halos], outputs=[self.w])
+                  inputs=[q, self.mat, *g.halos, self.clock, 1 if clock else 0], outputs=[self.w])
         self.boundaries.fill(self.w, t)
 
     def _extra_rhs(self, q, t: float) -> bool:
@@ -190,7 +195,7 @@ class FluidSolver:
                       outputs=[fl[ax]])
         return fl
 
-    def _split_stage(self, q0, q1, out, t: float, a: float, b: float, dt: float) -> None:
+    def _split_stage(self, q0, q1, out, t: float, a: float, b: float, dt: float, clock: bool = False) -> None:
         """out = stage of q1 (primitives of q1 in self.w, ghosts filled); self.w <- primitives of out (interior)."""
         g, ks, dev, real = self.grid, self.ks, self.device, self.real
         fl = self.face_fluxes()
@@ -200,11 +205,15 @@ class FluidSolver:
                   inputs=[self.w, fx, fy, fz, q0, q1, self.rhs if extra else fx, 1 if extra else 0, self.mat,
                           *self.faces, self.axisymmetric, *g.halos, real(a), real(b), real(dt),
                           real(self.cfg.alpha_min), self.cfg.relax_iterations, real(self.relax_tolerance),
-                          real(np.finfo(self.np_real).eps)],
+                          real(np.finfo(self.np_real).eps), self.clock, 1 if clock else 0],
                   outputs=[out, self.counters])
 
-    def step(self, state_in: FluidState, state_out: FluidState, dt: float) -> None:
-        """Advance state_in by dt into state_out (SSP-RK, relaxation after each stage); self.w follows state_out."""
+    def step(self, state_in: FluidState, state_out: FluidState, dt: float, clock: bool = False) -> None:
+        """Advance state_in by dt into state_out (SSP-RK, relaxation after each stage); self.w follows state_out.
+
+        ``clock``: the kernels take dt from the device clock (self.clock, set by clock_set_dt) and do nothing on
+        an idle step; state_out.t and .step are then left to advance_on_clock.  Only for time-independent
+        boundaries (clock_blocker): the ghost fills see t0 for every stage."""
         g, ks, dev, real = self.grid, self.ks, self.device, self.real
         t0 = state_in.t
         prev = state_in.q
@@ -213,48 +222,119 @@ class FluidSolver:
         for s, (a, b, c) in enumerate(self.rk):
             out = state_out.q if s == nst - 1 else self.stages[s % 2]
             if fused:
-                self.update_primitives(prev, t0 + c * dt)
+                self.update_primitives(prev, t0 + c * dt, clock)
                 wp.launch(ks.advance_stage, dim=g.interior_shape, device=dev,
                           inputs=[self.w, state_in.q, prev, self.mat, *self.faces, *self.slope_weights,
                                   self.axisymmetric, *g.halos,
                                   self.limiter, self.riemann, self.low_mach, real(self.thinc_beta), real(a), real(b),
                                   real(dt), real(self.cfg.alpha_min), self.cfg.relax_iterations,
-                                  real(self.relax_tolerance), real(np.finfo(self.np_real).eps)],
+                                  real(self.relax_tolerance), real(np.finfo(self.np_real).eps), self.clock,
+                                  1 if clock else 0],
                           outputs=[out, self.counters])
             else:
                 if s == 0:
-                    self.update_primitives(prev, t0)
+                    self.update_primitives(prev, t0, clock)
                 else:
                     self.boundaries.fill(self.w, t0 + c * dt)
-                self._split_stage(state_in.q, prev, out, t0 + c * dt, a, b, dt)
+                self._split_stage(state_in.q, prev, out, t0 + c * dt, a, b, dt, clock)
             prev = out
-        state_out.t = t0 + dt
-        state_out.step = state_in.step + 1
+        if not clock:
+            state_out.t = t0 + dt
+            state_out.step = state_in.step + 1
         if fused:
-            self.update_primitives(state_out.q, state_out.t)
+            self.update_primitives(state_out.q, t0 + dt, clock)
         else:
-            self.boundaries.fill(self.w, state_out.t)
+            self.boundaries.fill(self.w, t0 + dt)
 
-    def max_dt(self, cfl: float) -> float:
-        """Eq. 22 on the current primitives: dt = CFL min_cells dx_min / (|u| + c) (and the viscous limit)."""
+    def _signal_rates(self) -> None:
+        """self._rate = max (|u| + c) / dx, self._nu_rate = max nu / dx^2 (viscous) over the current primitives."""
         g = self.grid
         self._rate.zero_()
         wp.launch(self.k.max_signal_rate, dim=g.interior_shape, device=self.device,
                   inputs=[self.w, self.mat, self.nmat, self.dim, *self.faces, *g.halos], outputs=[self._rate])
+        if self.viscous:
+            self._nu_rate.zero_()
+            wp.launch(self.k.max_viscous_rate, dim=g.interior_shape, device=self.device,
+                      inputs=[self.w, self.visc, self.nmat, self.dim, *self.faces, *g.halos], outputs=[self._nu_rate])
+
+    def max_dt(self, cfl: float) -> float:
+        """Eq. 22 on the current primitives: dt = CFL min_cells dx_min / (|u| + c) (and the viscous limit)."""
+        self._signal_rates()
         rate = float(self._rate.numpy()[0])
         if self.par:  # the largest signal rate of all blocks (a max is exact: every rank takes the same dt)
             rate = self.par.allreduce(rate, "max")
         dt = cfl / rate if rate > 0 else float("inf")
         if self.viscous:  # explicit diffusion: nu dt / dx^2 <= cfl / (2 D)
-            self._rate.zero_()
-            wp.launch(self.k.max_viscous_rate, dim=g.interior_shape, device=self.device,
-                      inputs=[self.w, self.visc, self.nmat, self.dim, *self.faces, *g.halos], outputs=[self._rate])
-            nu = float(self._rate.numpy()[0])
+            nu = float(self._nu_rate.numpy()[0])
             if self.par:
                 nu = self.par.allreduce(nu, "max")
             if nu > 0:
                 dt = min(dt, cfl / (2.0 * self.dim * nu))
         return dt
+
+    # ---------------------------------------------------------- device clock
+    def clock_blocker(self) -> str | None:
+        """Why this solver cannot keep dt and t on the device (None: it can): the host path stays for these."""
+        if self.par:
+            return "several MPI ranks (the global dt is an allreduce on the host)"
+        if self.source is not None:
+            return "an external source hook (a coupled module steps with the host's dt)"
+        return self.boundaries.time_dependent()
+
+    def step_on_clock(self, state_in: FluidState, state_out: FluidState) -> None:
+        """One step with dt from the device clock (eq. 22 reduction -> clock_set_dt -> stages -> clock_advance);
+        an idle step (dt 0: the stop time reached, an event due, a bad dt) leaves state, w and counters alone."""
+        self._signal_rates()
+        wp.launch(self.k.clock_set_dt, dim=1, device=self.device, inputs=[self._rate, self._nu_rate],
+                  outputs=[self.clock])
+        self.step(state_in, state_out, 0.0, clock=True)
+        wp.launch(self.k.clock_advance, dim=1, device=self.device, outputs=[self.clock])
+
+    def advance_on_clock(self, state: FluidState, spare: FluidState, *, t: float, t_end: float, t_event: float,
+                         dt_max: float, tol: float, cfl: float, max_steps: int, graph_steps: int,
+                         run_idle: bool = False):
+        """Up to min(graph_steps, max_steps) steps with dt on the device and one host read at the end.
+
+        The stop rule and the dt are the host loop's (gpucav/simulation.py, kernels/fluid/clock.py): steps end
+        at t_end - tol or once t_event <= t + tol.  On CUDA with graph_steps > 1 the steps run as one CUDA graph
+        (captured once per buffer order and K); elsewhere as a loop, which on the CPU stops at the first idle
+        step unless ``run_idle`` (tests: idle steps must change nothing).  Returns (state, spare, steps,
+        bad_dt): the buffers swapped after an odd number of steps; bad_dt the offending dt, or None.
+        """
+        if self.clock_blocker() is not None:
+            raise ValueError(f"fluid: device clock not available: {self.clock_blocker()}")
+        k = max(1, min(int(graph_steps), int(max_steps)))
+        c = np.zeros(CLOCK_SIZE)
+        c[T], c[T_END], c[T_EVENT], c[DT_MAX], c[TOL], c[CFL] = t, t_end, t_event, dt_max, tol, cfl
+        c[VISC] = 2.0 * self.dim if self.viscous else 0.0
+        self.clock.assign(c)
+        cuda = wp.get_device(self.device).is_cuda
+        if not self.fused:
+            self.fluxes  # allocated before any capture
+        if cuda and k > 1:
+            key = (state.q.ptr, spare.q.ptr, k)
+            if key not in self._graphs:
+                with wp.ScopedCapture(device=self.device) as cap:
+                    a, b = state, spare
+                    for _ in range(k):
+                        self.step_on_clock(a, b)
+                        a, b = b, a
+                self._graphs[key] = cap.graph
+            wp.capture_launch(self._graphs[key])
+        else:
+            a, b = state, spare
+            for _ in range(k):
+                self.step_on_clock(a, b)
+                a, b = b, a
+                if not cuda and not run_idle and self.clock.numpy()[DT] <= 0.0:
+                    break
+        c = self.clock.numpy()
+        n = int(c[STEPS])
+        if n % 2:
+            state, spare = spare, state
+        state.t = float(c[T])
+        state.step = spare.step + n if n % 2 else state.step + n
+        return state, spare, n, (float(c[BAD_DT]) if c[BAD] != 0.0 else None)
 
     def find_bad_cell(self, q) -> tuple[int, int, int] | None:
         """(i, j, k) interior index of the first non-finite / negative-density cell, or None."""

@@ -8,7 +8,7 @@ one Warp module:
 
 * ``kernels_for(real)``: kernels whose cost does not depend on the material
   count (EOS helpers, ghost cells, time-step limit, diagnostics, viscosity,
-  sources, the benchmark reference), with the material count a run-time
+  sources, the benchmark reference, the device clock of clock.py), with the material count a run-time
   argument;
 * ``jet_kernels_for(real)``: nozzle inflow ghost cells and the wall-shear map (jet.py);
 * ``stage_kernels_for(real, nmat, dim)``: the hot path of a time step (face
@@ -34,7 +34,7 @@ from __future__ import annotations
 import functools
 from types import SimpleNamespace
 
-from . import boundary, diagnostics, eos, fused, jet, reference, relax, riemann, update, viscous
+from . import boundary, clock, diagnostics, eos, fused, jet, reference, relax, riemann, update, viscous
 
 
 @functools.lru_cache(maxsize=None)
@@ -42,7 +42,7 @@ def kernels_for(real) -> SimpleNamespace:
     """The material-count-independent fluid kernels for one float type (wp.float32 or wp.float64)."""
     ns = SimpleNamespace(real=real, module=f"gpucav_fluid_{real.__name__}", MAX_MATERIALS=relax.MAX_MATERIALS,
                          COUNTERS=relax.COUNTERS)
-    for part in (eos, boundary, diagnostics, reference, viscous):
+    for part in (eos, boundary, diagnostics, reference, viscous, clock):
         part.build(real, ns)
     update.build_common(real, ns)
     return ns

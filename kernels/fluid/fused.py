@@ -18,7 +18,8 @@ def build(real, ns) -> None:
     N, D = ns.N, ns.D
     vecF, vecM = ns.vecF, ns.vecM
     face_flux, face_metric, add_face_terms, relaxed_stage = ns.face_flux, ns.face_metric, ns.add_face_terms, ns.relaxed_stage
-    cell_alpha = ns.cell_alpha
+    cell_alpha, clock_dt = ns.cell_alpha, ns.clock_dt
+    Clock = wp.array(dtype=wp.float64)
 
     @wp.func
     def add_computed_axis(rhs: vecF, w: Arr, mat: Mat, faces: Vec, sw: Vec, c: int, axis: int, i: int, j: int, k: int,
@@ -33,10 +34,15 @@ def build(real, ns) -> None:
     def advance_stage(w: Arr, q0: Arr, q1: Arr, mat: Mat, xf: Vec, yf: Vec, zf: Vec, sx: Vec, sy: Vec, sz: Vec,
                       axisymmetric: int,
                       hx: int, hy: int, hz: int, limiter: int, riemann: int, low_mach: int, beta: real, a: real,
-                      b: real, dt: real, alpha_min: real, iters: int, tol: real, eps: real, q_out: Arr,
-                      counters: wp.array(dtype=wp.int32)):
+                      b: real, dt: real, alpha_min: real, iters: int, tol: real, eps: real, clock: Clock,
+                      use_clock: int, q_out: Arr, counters: wp.array(dtype=wp.int32)):
         """q_out = relax(a q0 + b (q1 + dt L(q1))) with L from the primitives w of q1 (ghosts filled);
-        xf, yf, zf: padded faces, sx, sy, sz: slope weights of each axis."""
+        xf, yf, zf: padded faces, sx, sy, sz: slope weights of each axis.  q_out may be q1 (each cell reads
+        only its own q1).  use_clock: dt = clock[DT], nothing done on an idle step (kernels/fluid/clock.py)."""
+        if use_clock != 0:
+            if clock[1] <= wp.float64(0.0):
+                return
+        dts = clock_dt(dt, clock, use_clock)
         kk, jj, ii = wp.tid()
         i = ii + hx
         j = jj + hy
@@ -52,6 +58,6 @@ def build(real, ns) -> None:
         if D > 2:
             rhs = add_computed_axis(rhs, w, mat, zf, sz, k, 2, i, j, k, 0, 0, 1, 0, alpha, p, limiter, riemann,
                                     low_mach, beta)
-        relaxed_stage(q0, q1, rhs, i, j, k, a, b, dt, mat, alpha_min, iters, tol, eps, q_out, counters)
+        relaxed_stage(q0, q1, rhs, i, j, k, a, b, dts, mat, alpha_min, iters, tol, eps, q_out, counters)
 
     ns.advance_stage = advance_stage

@@ -195,9 +195,20 @@ def build(real, ns) -> None:
         for v in range(NV):
             q[v, k, j, i] = qv[v]
 
+    @wp.func
+    def clock_dt(dt: real, clock: wp.array(dtype=wp.float64), use_clock: int):
+        """The step's dt: the argument, or with use_clock the device clock's (kernels/fluid/clock.py; 0: idle)."""
+        if use_clock != 0:
+            return real(clock[1])
+        return dt
+
     @wp.kernel(module=ns.module, enable_backward=False)
-    def compute_primitives(q: Arr, mat: Mat, hx: int, hy: int, hz: int, w: Arr):
-        """w = primitives_of(q) on interior cells."""
+    def compute_primitives(q: Arr, mat: Mat, hx: int, hy: int, hz: int, clock: wp.array(dtype=wp.float64),
+                           use_clock: int, w: Arr):
+        """w = primitives_of(q) on interior cells (with use_clock: not on an idle step of the device clock)."""
+        if use_clock != 0:
+            if clock[1] <= wp.float64(0.0):
+                return
         kk, jj, ii = wp.tid()
         i = ii + hx
         j = jj + hy
@@ -207,4 +218,4 @@ def build(real, ns) -> None:
             w[v, k, j, i] = wv[v]
 
     ns.mixture_pressure, ns.relax_pressure, ns.compute_primitives = mixture_pressure, relax_pressure, compute_primitives
-    ns.relax_cell, ns.primitives_of = relax_cell, primitives_of
+    ns.relax_cell, ns.primitives_of, ns.clock_dt = relax_cell, primitives_of, clock_dt

@@ -22,9 +22,10 @@ def build(real, ns) -> None:
     Arr = wp.array4d(dtype=real)
     Mat = wp.array2d(dtype=real)
     Vec = wp.array(dtype=real)
+    Clock = wp.array(dtype=wp.float64)
     N, D, NV, NP = ns.N, ns.D, ns.NV, ns.NP
     vecF, vecM = ns.vecF, ns.vecM
-    relax_cell, primitives_of = ns.relax_cell, ns.primitives_of
+    relax_cell, primitives_of, clock_dt = ns.relax_cell, ns.primitives_of, ns.clock_dt
 
     @wp.func
     def cell_alpha(w: Arr, i: int, j: int, k: int):
@@ -89,11 +90,17 @@ def build(real, ns) -> None:
     @wp.kernel(module=ns.module, enable_backward=False)
     def update_stage(w: Arr, fx: Arr, fy: Arr, fz: Arr, q0: Arr, q1: Arr, extra: Arr, use_extra: int, mat: Mat,
                      xf: Vec, yf: Vec, zf: Vec, axisymmetric: int, hx: int, hy: int, hz: int, a: real, b: real,
-                     dt: real, alpha_min: real, iters: int, tol: real, eps: real, q_out: Arr,
-                     counters: wp.array(dtype=wp.int32)):
+                     dt: real, alpha_min: real, iters: int, tol: real, eps: real, clock: Clock, use_clock: int,
+                     q_out: Arr, counters: wp.array(dtype=wp.int32)):
         """q_out = relax(a q0 + b (q1 + dt (L + extra))), L from the face fluxes fx, fy, fz of q1; w <- prim(q_out).
 
-        w holds the primitives of q1 on entry (only this cell's alpha and p are read, before the write)."""
+        w holds the primitives of q1 on entry (only this cell's alpha and p are read, before the write); q_out
+        may be q1 (each cell reads its own q1 before writing).  use_clock: dt = clock[DT] (kernels/fluid/clock.py),
+        nothing done on an idle step (dt 0)."""
+        if use_clock != 0:
+            if clock[1] <= wp.float64(0.0):
+                return
+        dts = clock_dt(dt, clock, use_clock)
         kk, jj, ii = wp.tid()
         i = ii + hx
         j = jj + hy
@@ -109,7 +116,7 @@ def build(real, ns) -> None:
         if use_extra != 0:
             for v in range(NV):
                 rhs[v] = rhs[v] + extra[v, k, j, i]
-        qv = relaxed_stage(q0, q1, rhs, i, j, k, a, b, dt, mat, alpha_min, iters, tol, eps, q_out, counters)
+        qv = relaxed_stage(q0, q1, rhs, i, j, k, a, b, dts, mat, alpha_min, iters, tol, eps, q_out, counters)
         wv = primitives_of(qv, mat)
         for v in range(NP):
             w[v, k, j, i] = wv[v]
