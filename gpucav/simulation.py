@@ -30,7 +30,7 @@ from .schema import ConfigError
 from .exchange import HostExchange, make_exchange
 from .fluid.distributed import make_module as make_fluid
 from .particles.adapter import make_module as make_particles
-from .nuclei.adapter import make_module as make_nuclei
+from .nuclei.distributed import make_module as make_nuclei
 
 log = logging.getLogger(__name__)
 
@@ -248,10 +248,10 @@ def build_simulation(case: Case, device: Any, exchange: str | None = None) -> Si
     ('host', 'device' or 'auto' = device on CUDA; gpucav/exchange.py); None reads ``GPUCAV_EXCHANGE``
     (default 'auto')."""
     if parallel.size() > 1:
-        unsupported = [name for name in ("nuclei", "particles", "coating", "bem") if getattr(case, name) is not None]
+        unsupported = [name for name in ("particles", "coating", "bem") if getattr(case, name) is not None]
         if unsupported:
             raise ConfigError(f"parallel: {', '.join(unsupported)} not supported on several MPI ranks yet "
-                             f"(the fluid and the spherical bubble are); run this case on one rank")
+                             f"(the fluid, the nuclei and the spherical bubble are); run this case on one rank")
     modules: list[Module] = []
     fluid = coating = bem = nuclei = None
     if case.fluid is not None:
