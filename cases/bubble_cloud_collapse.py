@@ -65,7 +65,7 @@ def make_case(bubbles: int = 250, R0: float = 2e-6, cloud_radius: float = 232e-6
                           report=NucleiReport.CLOUD, cloud_center=(0.0, 0.0, 0.0), cloud_radius=float(cloud_radius),
                           shells=4)
     case = Case(name="bubble_cloud_collapse", description=DESCRIPTION,
-                time=TimeConfig(t_end=float(t_end), cfl=0.4), output=OutputConfig(samples=200, checkpoints=0, plots=False),
+                time=TimeConfig(t_end=float(t_end), cfl=0.3), output=OutputConfig(samples=200, checkpoints=0, plots=False),
                 liquid=LiquidConfig(),
                 driving=DrivingPressure(kind=DriveKind.SINE_SQUARED, p0=P0, amplitude=-float(dp), t0=0.0, t1=float(tau)),
                 fluid=fluid, nuclei=nuclei)

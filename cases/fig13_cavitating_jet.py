@@ -69,7 +69,12 @@ def make_case(sigma: float = 0.3, host_density: float = 3.0e10, jet_density: flo
         rate = jet_density * math.pi * R * R * V0
         inflow = InflowInjection(side="z_lo" if dim3 else "y_lo", lo=(-R, -R, 0.0), hi=(R, R, 0.0), radius=R,
                                  rate=rate, velocity=(0.0, 0.0, V0), size=size, seed=int(seed) + 1)
+        # max_volume_change 0.5 (default 0.05): every collapse would otherwise hold the coupled step of both jets
+        # at ~0.05 R / (3 |R'|) of its last sub-micron radii; on one violent collapse (5 -> 91 um -> collapse at
+        # 6 MPa, dx = 40 um, r-z) it changed R(t) by < 0.1 %, the peak grid pressure it radiates by +6 %, and
+        # halved the steps (coupling_cfl stays at its default)
         nuc = NucleiConfig(regions=(host,), inflow=inflow, equilibrium_pressure=ambient, gravity=(0.0, 0.0, 0.0),
-                           kernel_width=1.0, conversion=ConversionConfig() if conversion else None)
+                           kernel_width=1.0, max_volume_change=0.5,
+                           conversion=ConversionConfig() if conversion else None)
     case = base.replace(name="fig13_cavitating_jet", description=DESCRIPTION, fluid=fluid, nuclei=nuc)
     return apply_overrides(case, overrides)

@@ -12,7 +12,7 @@ from ..contracts import BlowUp, add_source
 from ..driving import driving_pressure, driving_pressure_rate
 from ..grid import Grid
 from ..materials import density_from_pressure
-from . import conversion, reports
+from . import cloud_reference, conversion, reports
 from .options import NucleiConfig, NucleiReport, SizeConfig, SizeDistribution
 from .axisym import AxisymmetricNucleiSolver, RzGridInfo
 from .solver import STATE_FIELDS, GridInfo, LiquidProps, NucleiSolver
@@ -111,6 +111,7 @@ class NucleiModule:
         self.view = None
         self.mass0 = None
         self._last_dt = 0.0  # the flow step before the next sample (the fluid has just taken it)
+        self._steps = 0  # nuclei steps taken (the step a BlowUp names; checkpointed)
         self.alpha_layer = math.nan  # report 'sound_speed': mean deposited void fraction between the probes at step 1
 
     def _hand_placed(self):
@@ -153,6 +154,17 @@ class NucleiModule:
         hits, gone = self.solver.take_counters()
         self.cap_hits += hits
         self.removed += gone
+        self._steps += 1
+        if self.solver.broken:  # stop with where and when (the runner writes the blow-up checkpoint)
+            s = self.solver
+            R = s.R.numpy()[: s.used]
+            bad = int(np.flatnonzero(~(np.isfinite(R) & (R > 0)))[0])
+            x = s.pos.numpy()[bad]
+            g = self.ginfo
+            cell = tuple(int(np.clip((x[a] - g.lo[a]) // g.dx[a], 0, g.cells[a] - 1)) for a in range(3))
+            raise BlowUp("nuclei", self._steps, t + dt, f"nucleus {bad} in cell (i, j, k) = {cell}",
+                          f"{s.broken} nuclei with a non-finite or non-positive radius (R = {R[bad]!r}, "
+                          f"p_enc = {float(s.p_new.numpy()[bad]):.4g} Pa)")
 
     def deposit(self, fluid=None) -> None:
         if self.cfg.two_way:
@@ -160,9 +172,6 @@ class NucleiModule:
             if self.cfg.report == NucleiReport.SOUND_SPEED and math.isnan(self.alpha_layer):
                 i0, i1 = sorted(self._probe_index(k) for k in (0, 1))
                 self.alpha_layer = float(self.solver.field.numpy()[0][:, :, i0: i1 + 1].mean())
-        R = self.solver.R.numpy()[: self.solver.used] if self.solver.used <= 64 else None
-        if R is not None and not np.all(np.isfinite(R)):
-            raise BlowUp("nuclei", -1, math.nan, f"nucleus {int(np.argmax(~np.isfinite(R)))}", "non-finite radius")
         if self.conversion is not None and fluid is not None:
             self.conversion.after_deposit(fluid)
 
@@ -235,8 +244,8 @@ class NucleiModule:
                "nuclei_collapses": (float(ext[:, 5].sum()) if n else 0.0, "1")}
         if n:
             out.update({"nuclei_R_max": (float(ext[0, 1]), "m"), "nuclei_t_R_max": (float(ext[0, 0]), "s"),
-                        "nuclei_t_min": (float(ext[0, 2]) if ext[0, 5] else math.nan, "s"),
-                        "nuclei_R_min": (float(ext[0, 3]) if ext[0, 5] else math.nan, "m")})
+                        "nuclei_t_min": (float(ext[0, 2]) if ext[0, 2] > 0 else math.nan, "s"),
+                        "nuclei_R_min": (float(ext[0, 3]) if ext[0, 2] > 0 else math.nan, "m")})
         if "nuclei_liquid_mass_error" in series and np.isfinite(series["nuclei_liquid_mass_error"]).any():
             e = series["nuclei_liquid_mass_error"]
             out["liquid_mass_error"] = (float(np.nanmax(np.abs(e))), "1")
@@ -248,7 +257,7 @@ class NucleiModule:
             ref = self.reference_ode(float(s.R0.numpy()[0]), float(s.pg0.numpy()[0]))
             for key, mine, theirs in (("R_max_error", ext[0, 1], ref[1]), ("t_min_error", ext[0, 2], ref[2]),
                                       ("R_min_error", ext[0, 3], ref[3])):
-                out[key] = ((float(mine) - theirs) / theirs if ext[0, 5] else math.nan, "1")
+                out[key] = ((float(mine) - theirs) / theirs if ext[0, 2] > 0 else math.nan, "1")
             out.update({"reference_R_max": (ref[1], "m"), "reference_t_min": (ref[2], "s"),
                         "reference_R_min": (ref[3], "m")})
         if self.conversion is not None:
@@ -299,9 +308,11 @@ class NucleiModule:
 
     def cloud_report(self) -> dict[str, tuple[float, str]]:
         """Per radial shell of the cloud (``shells`` of equal thickness out to cloud_radius about cloud_center):
-        nuclei count, mean time of the first collapse (first minimum of R after the first maximum), its spread,
+        nuclei count, mean time of the collapse (first minimum of R after its largest maximum), its spread,
         and the mean peak gas pressure p_g0 (R0 / R_min)^(3k) at that minimum; fraction collapsed; against the
-        isolated bubble (the ODE of reference_ode at p_enc = driving) of the mean R0.  Shell 0 is the centre."""
+        isolated bubble (the ODE of reference_ode at p_enc = driving) of the mean R0, and (``*_interacting``, up to
+        1000 nuclei) against the same nuclei as interacting bubbles (interacting_reference).  Shell 0 is the
+        centre."""
         s, cfg = self.solver, self.cfg
         n = s.used
         pos, ext = s.pos.numpy()[:n], s.ext.numpy()[:n]
@@ -310,12 +321,14 @@ class NucleiModule:
         r = np.linalg.norm(pos - np.asarray(cfg.cloud_center), axis=1)
         rc = cfg.cloud_radius if cfg.cloud_radius > 0 else float(r.max()) * (1 + 1e-9)
         shell = np.minimum((r / rc * cfg.shells).astype(int), cfg.shells - 1)
-        done = (ext[:, 4] != 0) & (ext[:, 5] > 0) & (ext[:, 2] > ext[:, 0])  # a first minimum after the first maximum
+        done = (ext[:, 4] != 0) & (ext[:, 2] > ext[:, 0])  # a minimum after the largest maximum (the collapse)
         p_peak = np.where(done, pg0 * (R0 / np.where(done, ext[:, 3], R0)) ** (3 * cfg.polytropic_k), np.nan)
         ref = self.reference_ode(float(R0.mean()), float(pg0.mean()))
         ref_p = float(pg0.mean() * (R0.mean() / ref[3]) ** (3 * cfg.polytropic_k))
         out = {"reference_collapse_time": (ref[2], "s"), "reference_peak_pressure": (ref_p, "Pa"),
                "reference_R_max": (ref[1], "m"), "collapsed_fraction": (float(done.mean()), "1")}
+        act = s.active.numpy()[:n] != 0
+        inter = self.interacting_reference(pos[act], R0[act], pg0[act]) if 0 < act.sum() <= 1000 else None
         for k in range(cfg.shells):
             m = (shell == k) & done
             cnt = float((shell == k).sum())
@@ -324,7 +337,22 @@ class NucleiModule:
             out[f"shell{k}_collapse_time_spread"] = (float(ext[m, 2].std()) if m.any() else math.nan, "s")
             out[f"shell{k}_peak_pressure"] = (float(np.nanmean(p_peak[m])) if m.any() else math.nan, "Pa")
             out[f"shell{k}_R_max"] = (float(ext[m, 1].mean()) if m.any() else math.nan, "m")
+            if inter is not None:  # the same shell in the interacting-bubble model (gpucav/nuclei/cloud_reference.py)
+                mi = (shell[act] == k) & np.isfinite(inter["t_min"])
+                for key, col, unit in (("collapse_time", "t_min", "s"), ("peak_pressure", "p_peak", "Pa"),
+                                       ("R_max", "R_max", "m")):
+                    out[f"shell{k}_{key}_interacting"] = (float(inter[col][mi].mean()) if mi.any() else math.nan, unit)
         return out
+
+    def interacting_reference(self, pos, R0, pg0) -> dict[str, np.ndarray]:
+        """The same nuclei as interacting spherical bubbles in an incompressible liquid (Keller-Miksis each, 1/r
+        coupling, mirror images in the grid's walls and symmetry planes) under the same driving, over the run."""
+        lq, cfg, drv, g = self.liquid, self.cfg, self.case.driving, self.ginfo
+        mirrors = [(i // 2, (g.lo, g.hi)[i % 2][i // 2]) for i, code in enumerate(g.sides) if code in (1, 2)]
+        L = cloud_reference.Liquid(lq.rho, lq.c, lq.mu, lq.sigma, lq.pv, cfg.polytropic_k)
+        return cloud_reference.interacting_cloud(pos, R0, pg0, L, lambda t: driving_pressure(drv, t),
+                                                 lambda t: driving_pressure_rate(drv, t), self.case.time.t_end,
+                                                 mirrors=mirrors)
 
     def reference_ode(self, R0: float, pg0: float) -> tuple[float, float, float, float]:
         """(t_Rmax, R_max, t_min, R_min) of gpucav.bubble's Keller-Herring/Miksis ODE at p_enc = driving(t)."""
@@ -351,6 +379,7 @@ class NucleiModule:
                   "counts": np.array([self.solver.used, int(self.solver.sampled), self.injected, self.cap_hits,
                                       self.removed]),
                   "last_dt": np.array(self._last_dt), "alpha_layer": np.array(self.alpha_layer),
+                  "t_field": np.array([self.solver.t_next, self.solver.t_field]), "steps": np.array(self._steps),
                   "omega": self.solver.omega.numpy().copy(),
                   "mass0": np.array(math.nan if self.mass0 is None else self.mass0)})
         if self.conversion is not None:
@@ -369,6 +398,9 @@ class NucleiModule:
         m0 = float(d["mass0"])
         self.mass0 = None if math.isnan(m0) else m0
         self._last_dt = float(d["last_dt"]) if "last_dt" in d else 0.0
+        self._steps = int(d["steps"]) if "steps" in d else 0
+        if "t_field" in d:
+            s.t_next, s.t_field = (float(v) for v in np.asarray(d["t_field"]))
         self.alpha_layer = float(d["alpha_layer"]) if "alpha_layer" in d else math.nan
         if self.conversion is not None:
             self.conversion.load_state_dict({k[len("conversion/"):]: v for k, v in d.items() if k.startswith("conversion/")})

@@ -28,6 +28,18 @@ class NucleiReport(str, enum.Enum):
     CLOUD = "cloud"
 
 
+class BubbleSoundSpeed(str, enum.Enum):
+    """The sound speed c of eq. 15 (its compressibility terms: R'/c, R/(rho c) d(p_B - p_enc)/dt)."""
+
+    # the liquid's: the other nuclei's compliance is carried by the grid (two-way coupling), so a local mixture
+    # speed would count it twice; and Wood's speed uses the local pressure in its gas term, which goes to a few
+    # m/s once p_enc < 0 (tension), where eq. 15 turns singular (R' > c)
+    LIQUID = "liquid"
+    # the local Wood mixture speed of the other nuclei's sampled void (the paper's c_m): for one-way runs or runs
+    # that stay in compression
+    MIXTURE = "mixture"
+
+
 @dataclass(frozen=True)
 class Nucleus:
     """One nucleus placed by hand."""
@@ -130,6 +142,7 @@ class NucleiConfig:
     kernel_width: float = 1.0  # sigma = kernel_width * max(dx_ref, R), dx_ref = (dx dy dz)^(1/3) [-]
     max_stencil: int = 6  # cap on the stencil half-width ceil(3 sigma / dx) [cells]
     move: bool = True  # integrate the motion (eq. 16); False pins the nuclei
+    sound_speed: BubbleSoundSpeed = BubbleSoundSpeed.LIQUID  # c of eq. 15 (see BubbleSoundSpeed)
     lift_coefficient: float = 0.5  # C_L of eq. 16 [-]
     gravity: tuple[float, float, float] = (0.0, 0.0, -9.81)  # [m/s^2]
     rtol: float = 1e-6  # sub-step relative tolerance [-]
@@ -196,4 +209,4 @@ def check_case(case) -> list[str]:
     return p
 
 
-__all__ = ["ConversionConfig", "NucleiConfig", "NucleiReport", "Nucleus", "SeedRegion", "InflowInjection", "SizeConfig", "SizeDistribution", "check_case"]
+__all__ = ["BubbleSoundSpeed", "ConversionConfig", "NucleiConfig", "NucleiReport", "Nucleus", "SeedRegion", "InflowInjection", "SizeConfig", "SizeDistribution", "check_case"]

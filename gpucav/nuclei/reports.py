@@ -24,6 +24,36 @@ def low_frequency_speed(alpha: float, rho_l: float, c_l: float, K_gas: float) ->
     return 1.0 / math.sqrt((1.0 - alpha) * rho_l * comp)
 
 
+def bubbly_wavenumber(omega, alpha: float, R0: float, pg0: float, *, rho_l: float, c_l: float, rho_b: float,
+                      c_b: float, mu: float, sigma: float, k: float, exact: bool = False):
+    """Complex wavenumber k(omega) of a weak plane wave e^{i(omega t - k x)} in a liquid with monodisperse
+    bubbles (Im k < 0: attenuation) [1/m]: Commander & Prosperetti (1989),
+
+        k^2 = omega^2 / c_l^2 + 4 pi n R0 omega^2 (rho_l / rho_b) / (omega_0^2 - omega^2 + 2 i b omega),
+
+    with the damping mechanisms the nuclei model has: viscous 2 mu / (rho_b R0^2) and acoustic radiation
+    omega^2 R0 / (2 c_b) in b, no thermal damping (polytropic gas, fixed k); omega_0^2 = (3 k p_g0 - 2 sigma / R0)
+    / (rho_b R0^2), n = alpha / (4/3 pi R0^3).  rho_l, c_l: the fluid the wave runs in; rho_b, c_b: the liquid of
+    the bubble equation (eq. 15).  ``exact``: instead of b, the exact linearisation of the model's Keller-Miksis
+    equation, x = -p (1 + i omega R0 / c_b) / (rho_b R0 D), D = omega_0^2 - omega^2 + i omega (4 mu / (rho_b R0^2)
+    + omega_0^2 R0 / c_b) - 4 mu omega^2 / (rho_b R0 c_b) (the same to first order in R0 omega / c_b)."""
+    w = np.asarray(omega, dtype=float)
+    n = alpha / (4.0 / 3.0 * math.pi * R0**3)
+    w0sq = (3.0 * k * pg0 - 2.0 * sigma / R0) / (rho_b * R0 * R0)
+    if exact:
+        den = (w0sq - w * w + 1j * w * (4.0 * mu / (rho_b * R0 * R0) + w0sq * R0 / c_b)
+               - 4.0 * mu * w * w / (rho_b * R0 * c_b)) / (1.0 + 1j * w * R0 / c_b)
+    else:
+        b = 2.0 * mu / (rho_b * R0 * R0) + w * w * R0 / (2.0 * c_b)
+        den = w0sq - w * w + 2j * b * w
+    return np.sqrt(w * w / (c_l * c_l) + 4.0 * math.pi * n * R0 * w * w * (rho_l / rho_b) / den)
+
+
+def natural_frequency(R0: float, pg0: float, rho_b: float, sigma: float, k: float) -> float:
+    """Undamped natural frequency f0 = omega_0 / (2 pi) of one nucleus (polytropic gas, surface tension) [Hz]."""
+    return math.sqrt((3.0 * k * pg0 - 2.0 * sigma / R0) / (rho_b * R0 * R0)) / (2.0 * math.pi)
+
+
 def peak_time(t: np.ndarray, p: np.ndarray) -> float:
     """Time of the maximum of a sampled signal, refined by the parabola through the largest sample and its
     neighbours [s] (NaN if the maximum sits at an end)."""
@@ -66,4 +96,4 @@ def pulse_centroid(t: np.ndarray, p: np.ndarray, base: float, floor: float = 0.0
     return float(np.trapezoid(tt * qq, tt) / np.trapezoid(qq, tt))
 
 
-__all__ = ["bubble_stiffness", "low_frequency_speed", "peak_time", "pulse_centroid"]
+__all__ = ["bubble_stiffness", "bubbly_wavenumber", "low_frequency_speed", "natural_frequency", "peak_time", "pulse_centroid"]

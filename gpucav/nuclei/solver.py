@@ -79,7 +79,7 @@ class NucleiSolver:
         self.ext = wp.array(np.tile([0, 0, 0, 0, 0, 0, 1e30], (n, 1)).astype(np.float64), dtype=f64, device=dev)
         self.u_s, self.gp_s, self.om_s, self.a_s = z(v3), z(v3), z(v3), z()
         self.sigma, self.home, self.znorm = z(), z(wp.vec3i), z(v3)
-        self.vol, self.vrate, self.force = z(), z(), z(v3)
+        self.vol, self.vrate, self.force, self.vacc = z(), z(), z(v3), z()
         self.keys, self.order = z(wp.int32, 2 * n), z(wp.int32, 2 * n)
         nx, ny, nz = grid.cells
         self.cell_count = nx * ny * nz
@@ -88,14 +88,18 @@ class NucleiSolver:
         self.maxima = z(wp.int32, 1)
         self.rate = z(f64, 1)
         self.omega = z(f64, 1)  # largest coupled oscillation frequency omega_c after the last step [1/s]
-        self.counters = z(wp.int32, 2)  # sub-step cap hits, removals
+        self.counters = z(wp.int32, 3)  # sub-step cap hits, removals, broken radii (non-finite or <= 0)
+        self.broken = 0  # broken radii in the last step (take_counters)
         self.substeps = z(wp.int32)
         self.used = 0  # slots filled so far (slots are never reused: ids stay in order)
+        self.t_next = 0.0  # end of the last step [s]
+        self.t_field = 0.0  # time the deposited field belongs to (the last deposit) [s]
         self.sampled = False  # p_old holds a sample
         self.cap_hit_bubbles = 0  # total over the run of (bubble, flow step) pairs that hit max_substeps
         L = self.k.Liquid()
         L.rho, L.c, L.mu, L.sigma, L.pv = liquid.rho, liquid.c, liquid.mu, liquid.sigma, liquid.pv
         L.k, L.lift, L.g, L.move = cfg.polytropic_k, cfg.lift_coefficient, wp.vec3d(*cfg.gravity), int(cfg.move)
+        L.mix = int(cfg.sound_speed.value == "mixture")
         self.L = L
         g = grid
         self._lo, self._dx = wp.vec3d(*g.lo), wp.vec3d(*g.dx)
@@ -182,14 +186,19 @@ class NucleiSolver:
                   inputs=[self.pos, self.vel, self.R, self.active, self._lo, self._hi, self._sides, self.onplane],
                   outputs=[self.counters])
         wp.copy(self.p_old, self.p_new)
+        self.t_next = t + dt
 
     def deposit(self) -> None:
-        """field <- void fraction, its rate and the force density on the liquid (fixed-order gather)."""
+        """field <- void fraction, its rate and its slope and the force density on the liquid (fixed-order gather),
+        at the end of the last step."""
         k = self.k
         self.prepare()
         wp.launch(k.bubble_sources, dim=self.capacity, device=self.device,
                   inputs=[self.R, self.Rd, self.vel, self.share, self.active, self.u_s, self.om_s, self.L],
                   outputs=[self.vol, self.vrate, self.force])
+        wp.launch(k.volume_acceleration, dim=self.capacity, device=self.device,
+                  inputs=[self.R, self.Rd, self.Rdd, self.share, self.active], outputs=[self.vacc])
+        self.t_field = self.t_next
         wp.utils.radix_sort_pairs(self.keys, self.order, self.capacity)
         self.start.zero_()
         self.end.zero_()
@@ -199,14 +208,16 @@ class NucleiSolver:
         nx, ny, nz = self.grid.cells
         wp.launch(k.deposit_gather, dim=(nz, ny, nx), device=self.device,
                   inputs=[self.order, self.start, self.end, self.pos, self.sigma, self.home, self.znorm, self.vol,
-                          self.vrate, self.force, self._lo, self._dx, self._n, int(self.cfg.max_stencil), reach],
+                          self.vrate, self.force, self.vacc, self._lo, self._dx, self._n, int(self.cfg.max_stencil),
+                          reach],
                   outputs=[self.field])
 
     def source(self, view, q, w, t: float, rhs) -> None:
         """gpucav.contracts.SourceHook: the deposited field as sources of the fluid's stage."""
         nx, ny, nz = self.grid.cells
+        tau = max(float(t) - self.t_field, 0.0)  # the stage's time since the deposit (extrapolates the rate)
         wp.launch(self.k.add_mixture_sources, dim=(nz, ny, nx), device=self.device,
-                  inputs=[q, w, self.field, view.nmat, self._h, float(self.cfg.alpha_max)], outputs=[rhs])
+                  inputs=[q, w, self.field, view.nmat, self._h, float(self.cfg.alpha_max), tau], outputs=[rhs])
 
     def max_dt(self) -> float:
         """dt <= max_volume_change R / (3 |dR/dt|) (from the last prepare) and dt <= coupling_cfl / omega_c (from
@@ -222,6 +233,7 @@ class NucleiSolver:
         """(sub-step cap hits, removals) since the last call."""
         cnt = self.counters.numpy().copy()
         self.counters.zero_()
+        self.broken = int(cnt[2])
         return int(cnt[0]), int(cnt[1])
 
 

@@ -5,7 +5,9 @@ float64 whatever the fluid's type (adaptive sub-steps at rtol ~1e-6 need it), th
 fluid arrays ``w``/``q``/``rhs`` are ``real``.  Layouts: ``w``/``q`` as in
 gpucav.kernels.fluid (3D only here); the deposited ``field[v, k, j, i]`` (float64,
 interior cells) holds v = 0 void fraction alpha, 1 its rate d alpha/dt [1/s],
-2..4 the force density the bubbles put on the liquid [N/m^3].
+2..4 the force density the bubbles put on the liquid [N/m^3], 5 d^2 alpha/dt^2 [1/s^2]
+(the rate's slope: the 3D sources extrapolate the rate over the flow step; the r-z
+kernels leave it 0).
 
 Kernel weights (the same for sampling and deposit): bubble b with centre x_b and
 width sigma_b = factor * max(dx_ref, R_b) covers the cells i_a in
@@ -25,7 +27,7 @@ import warp as wp
 
 from . import axisym, dynamics, projection
 
-NFIELD = 5  # rows of the deposited field: alpha, d alpha/dt, force density (3)
+NFIELD = 6  # rows of the deposited field: alpha, d alpha/dt, force density (3), d^2 alpha/dt^2
 
 
 @functools.lru_cache(maxsize=None)

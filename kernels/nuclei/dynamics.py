@@ -26,6 +26,7 @@ def build(real, ns) -> None:
         lift: f64  # lift coefficient C_L [-]
         g: wp.vec3d  # gravity [m/s^2]
         move: int  # 1: integrate eq. 16
+        mix: int  # 1: eq. 15's c is the local Wood mixture speed; 0: the liquid's c (NucleiConfig.sound_speed)
 
     @wp.struct
     class Local:
@@ -115,8 +116,10 @@ def build(real, ns) -> None:
                     omega: wp.array(dtype=f64)):
         """Dormand-Prince 5(4) from t0 to t0 + dt, error norm max over components of |err| / (atol + rtol |y|)
         (R, dR/dt with atol_r and atol_r/h... see NucleiSolver); after ``cap`` tries the rest of the interval
-        is taken in 8 uncontrolled steps and counters[0] counts the bubble.  ext[b] = (t, R) of the first
-        maximum, then of the first minimum after it, and the number of minima (collapses)."""
+        is taken in 8 uncontrolled steps and counters[0] counts the bubble; counters[2] counts bubbles left with
+        a non-finite or non-positive radius.  ext[b] = (t, R) of the largest
+        maximum so far, (t, R) of the first minimum after it (t = 0: none yet), 1 once a maximum was seen, the
+        number of minima, and the smallest R / R0."""
         b = wp.tid()
         if active[b] == 0:
             return
@@ -135,6 +138,8 @@ def build(real, ns) -> None:
         pm = wp.max(p_new[b], f64(1.0))
         inv = (f64(1.0) - al) / (L.rho * L.c * L.c) + al / (L.k * pm)
         loc.c = f64(1.0) / wp.sqrt((f64(1.0) - al) * L.rho * inv)
+        if L.mix == 0:  # two-way: the other nuclei's compliance is on the grid already (and Wood's c -> 0 in tension)
+            loc.c = L.c
         y = Y()
         y.R = R[b]
         y.Rd = Rd[b]
@@ -153,7 +158,9 @@ def build(real, ns) -> None:
         while s < dt:
             hh = wp.min(h, dt - s)
             if forced != 0:
-                hh = wp.min(hh, f64(0.125) * dt + f64(1e-300))
+                # the uncontrolled rest: steps of dt / 8 whatever h shrank to (h can be ~0.2^cap dt by now, and a
+                # broken (NaN) nucleus would otherwise creep through the interval forever)
+                hh = wp.min(dt - s, f64(0.125) * dt)
             k2 = deriv(axpy(y, hh, k1, f64(0.2), k1, z, k1, z, k1, z, k1, z, k1, z), s + f64(0.2) * hh, g0, r0, loc, L)
             k3 = deriv(axpy(y, hh, k1, f64(3.0 / 40.0), k2, f64(9.0 / 40.0), k1, z, k1, z, k1, z, k1, z),
                        s + f64(0.3) * hh, g0, r0, loc, L)
@@ -189,15 +196,21 @@ def build(real, ns) -> None:
             tries += 1
             if ok:
                 tn = t0 + s + hh
-                # first maximum, then the first minimum after it: R' changes sign; t by linear R' interpolation
-                if y.Rd > f64(0.0) and yn.Rd <= f64(0.0) and ext[b, 4] == f64(0.0):
+                # the largest maximum so far, then the first minimum after it (the collapse; a later, larger
+                # maximum starts over): R' changes sign; t by linear R' interpolation.  A wobble before the main
+                # growth (a minimum before any maximum, or a small early maximum) does not hide the collapse.
+                if y.Rd > f64(0.0) and yn.Rd <= f64(0.0):
                     th = hh * y.Rd / (y.Rd - yn.Rd)
-                    ext[b, 0] = t0 + s + th
-                    ext[b, 1] = y.R + f64(0.5) * y.Rd * th
-                    ext[b, 4] = f64(1.0)
+                    rm = y.R + f64(0.5) * y.Rd * th
+                    if ext[b, 4] == f64(0.0) or rm > ext[b, 1]:
+                        ext[b, 0] = t0 + s + th
+                        ext[b, 1] = rm
+                        ext[b, 2] = f64(0.0)
+                        ext[b, 3] = f64(0.0)
+                        ext[b, 4] = f64(1.0)
                 if y.Rd < f64(0.0) and yn.Rd >= f64(0.0):
                     th = hh * y.Rd / (y.Rd - yn.Rd)
-                    if ext[b, 5] == f64(0.0) and ext[b, 4] != f64(0.0):
+                    if ext[b, 2] == f64(0.0) and ext[b, 4] != f64(0.0):
                         ext[b, 2] = t0 + s + th
                         ext[b, 3] = y.R + f64(0.5) * y.Rd * th
                     ext[b, 5] = ext[b, 5] + f64(1.0)
@@ -217,6 +230,8 @@ def build(real, ns) -> None:
             if tries >= cap and forced == 0 and s < dt:
                 forced = 1
                 wp.atomic_add(counters, 0, 1)
+        if not (y.R > f64(0.0)) or not wp.isfinite(y.R) or not wp.isfinite(y.Rd):
+            wp.atomic_add(counters, 2, 1)  # a broken nucleus: the adapter stops the run (BlowUp)
         R[b] = y.R
         Rd[b] = y.Rd
         pos[b] = y.x
@@ -298,6 +313,18 @@ def build(real, ns) -> None:
         wv = u_s[b] - vel[b]
         acc = drag_rate(r, wp.length(wv), L) * wv + f64(3.0) * L.lift * wp.cross(wv, om_s[b])
         force[b] = -sh * f64(0.5) * L.rho * v * acc
+
+    @wp.kernel(module=M, enable_backward=False)
+    def volume_acceleration(R: wp.array(dtype=f64), Rd: wp.array(dtype=f64), Rdd: wp.array(dtype=f64),
+                            share: wp.array(dtype=f64), active: wp.array(dtype=wp.int32), vacc: wp.array(dtype=f64)):
+        """d^2V/dt^2 = 4 pi (2 R R'^2 + R^2 R'') times the bubble's share: the slope of its volume rate, with which
+        the fluid's stages extrapolate the deposited rate over the next flow step (NucleiSolver.source)."""
+        b = wp.tid()
+        if active[b] == 0:
+            vacc[b] = f64(0.0)
+            return
+        r = R[b]
+        vacc[b] = share[b] * f64(4.0) * f64(3.141592653589793) * (f64(2.0) * r * Rd[b] * Rd[b] + r * r * Rdd[b])
 
     @wp.kernel(module=M, enable_backward=False)
     def correct_pressure(p_s: wp.array(dtype=f64), R: wp.array(dtype=f64), Rd: wp.array(dtype=f64),

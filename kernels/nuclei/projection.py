@@ -166,7 +166,7 @@ def build(real, ns) -> None:
                        end: wp.array(dtype=wp.int32), pos: wp.array(dtype=wp.vec3d), sigma: wp.array(dtype=f64),
                        home: wp.array(dtype=wp.vec3i), znorm: wp.array(dtype=wp.vec3d),
                        vol: wp.array(dtype=f64), vrate: wp.array(dtype=f64), force: wp.array(dtype=wp.vec3d),
-                       lo: wp.vec3d, dx: wp.vec3d, n: wp.vec3i, smax: int, reach: int,
+                       vacc: wp.array(dtype=f64), lo: wp.vec3d, dx: wp.vec3d, n: wp.vec3i, smax: int, reach: int,
                        field: wp.array4d(dtype=f64)):
         """field at cell c = sum over the bubbles homed within +-reach cells of c, in (cell, sorted index)
         order, of (V, dV/dt, F) times the bubble's folded weight at c, over the cell volume.  A fixed-order
@@ -175,6 +175,7 @@ def build(real, ns) -> None:
         cvol = dx[0] * dx[1] * dx[2]
         a = f64(0.0)
         ar = f64(0.0)
+        aa = f64(0.0)
         fo = wp.vec3d(f64(0.0), f64(0.0), f64(0.0))
         for kk in range(wp.max(k - reach, 0), wp.min(k + reach, n[2] - 1) + 1):
             for jj in range(wp.max(j - reach, 0), wp.min(j + reach, n[1] - 1) + 1):
@@ -193,26 +194,31 @@ def build(real, ns) -> None:
                             e = gx * gy * gz / (z[0] * z[1] * z[2]) / cvol
                             a += e * vol[b]
                             ar += e * vrate[b]
+                            aa += e * vacc[b]
                             fo = fo + e * force[b]
         field[0, k, j, i] = a
         field[1, k, j, i] = ar
         field[2, k, j, i] = fo[0]
         field[3, k, j, i] = fo[1]
         field[4, k, j, i] = fo[2]
+        field[5, k, j, i] = aa
 
     @wp.kernel(module=M, enable_backward=False)
     def add_mixture_sources(q: wp.array4d(dtype=real), w: wp.array4d(dtype=real), field: wp.array4d(dtype=f64),
-                            nmat: int, h: wp.vec3i, alpha_max: f64, rhs: wp.array4d(dtype=real)):
-        """Two-way sources (source form of the volume-averaged liquid equations, see gpucav/nuclei/coupling.py):
-        theta = (d alpha/dt) / (1 - alpha) compresses every liquid material (partial densities, energies with
-        their p dV work, momentum, total energy); the force density F the bubbles put on the liquid enters the
-        momentum and its power F.u the total energy.  Volume fractions of the fluid's materials are left alone."""
+                            nmat: int, h: wp.vec3i, alpha_max: f64, tau: f64, rhs: wp.array4d(dtype=real)):
+        """Two-way sources (source form of the volume-averaged liquid equations): theta = (d alpha/dt) / (1 - alpha)
+        compresses every liquid material (partial densities, energies with their p dV work, momentum, total
+        energy); the force density F the bubbles put on the liquid enters the momentum and its power F.u the
+        total energy.  Volume fractions of the fluid's materials are left alone.  The rate is the deposited one
+        extrapolated to the stage, d alpha/dt + tau d^2 alpha/dt^2, tau = stage time - deposit time: the flow step
+        sees the bubbles' volume rate of its own time, not that of its start (the hold lags it by dt / 2, which
+        fed energy into the bubbles' oscillation: a bubbly layer's attenuation came out ~40 1/m low at 2.5 f0)."""
         k, j, i = wp.tid()
         kp = k + h[2]
         jp = j + h[1]
         ip_ = i + h[0]
         al = wp.min(field[0, k, j, i], alpha_max)
-        th = field[1, k, j, i] / (f64(1.0) - al)
+        th = (field[1, k, j, i] + tau * field[5, k, j, i]) / (f64(1.0) - al)
         p = f64(w[2 * nmat + 3, kp, jp, ip_])
         for m in range(nmat):
             rhs[nmat + m, kp, jp, ip_] = rhs[nmat + m, kp, jp, ip_] + real(th * f64(q[nmat + m, kp, jp, ip_]))

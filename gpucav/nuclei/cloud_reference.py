@@ -1,0 +1,122 @@
+"""A reference for bubble clouds on plain arrays (no Case, no grid): interacting spherical bubbles.
+
+Every bubble i obeys the Keller-Miksis form of eq. 15 in the liquid (sound speed c) driven by the far field
+p_inf(t) plus the incompressible pressure that every other bubble j (and the mirror images of all bubbles in
+walls and symmetry planes) radiates to its centre,
+
+    p_enc,i = p_inf(t) + rho sum_j M_ij (R_j^2 R_j'' + 2 R_j R_j'^2),   M_ij = sum_images 1 / |x_i - S x_j|,
+
+the classic discrete model of a cloud (point bubbles, potential flow between them; e.g. Fuster & Colonius
+2011 use it as their reference).  The interaction is linear in the accelerations, so each right-hand side
+solves one N x N system for R''.  The time derivative of the interaction pressure is left out of the
+Keller-Miksis term R/(rho c) dp_enc/dt (it would need R'''; an O(R / (c t_collapse)) correction), and the
+bubbles do not move.  It is what an Euler-Lagrange model on a grid should approach once the grid resolves the
+spacing; the grid adds the liquid's compressibility between the bubbles (travel times) and smooths the near
+field over the kernel width.
+
+Cost: one dense solve per right-hand side, so N up to ~10^3 bubbles (the octant of a 250-bubble cloud: 31
+bubbles and 7 images, ~10 s for 6 us on one CPU core).
+"""
+from __future__ import annotations
+
+import itertools
+import math
+from dataclasses import dataclass
+from typing import Callable
+
+import numpy as np
+from scipy.integrate import solve_ivp
+
+
+@dataclass(frozen=True)
+class Liquid:
+    rho: float  # [kg/m^3]
+    c: float  # [m/s]
+    mu: float  # [Pa s]
+    sigma: float  # [N/m]
+    pv: float  # vapour pressure in the bubbles [Pa]
+    k: float  # polytropic exponent of the gas [-]
+
+
+def image_operators(mirrors: list[tuple[int, float]]) -> list[tuple[np.ndarray, np.ndarray]]:
+    """The reflections x -> s * x + o of every combination of at most one mirror plane per axis (identity
+    first).  ``mirrors``: (axis, plane coordinate) of each wall or symmetry plane."""
+    per_axis: list[list[tuple[int, float] | None]] = [[None] for _ in range(3)]
+    for a, f in mirrors:
+        per_axis[a].append((a, f))
+    ops = []
+    for combo in itertools.product(*per_axis):
+        s, o = np.ones(3), np.zeros(3)
+        for m in combo:
+            if m is not None:
+                s[m[0]], o[m[0]] = -1.0, 2.0 * m[1]
+        ops.append((s, o))
+    return ops
+
+
+def influence_matrix(pos: np.ndarray, mirrors: list[tuple[int, float]]) -> np.ndarray:
+    """M_ij = sum over the images S of bubble j of 1 / |x_i - S x_j|, without the zero-distance term (a bubble
+    on a plane is its own image) [1/m]."""
+    pos = np.asarray(pos, float)
+    M = np.zeros((len(pos), len(pos)))
+    for s, o in image_operators(mirrors):
+        d = np.linalg.norm(pos[:, None, :] - (pos * s + o)[None, :, :], axis=2)
+        with np.errstate(divide="ignore"):
+            inv = np.where(d > 1e-12 * max(float(np.abs(pos).max()), 1e-300), 1.0 / d, 0.0)
+        M += inv
+    return M
+
+
+def interacting_cloud(pos, R0, pg0, liquid: Liquid, p_inf: Callable[[float], float],
+                      dp_inf: Callable[[float], float], t_end: float, *, mirrors=(), rtol: float = 1e-8,
+                      max_step: float = 5e-9) -> dict[str, np.ndarray]:
+    """Integrate the interacting bubbles from rest at R0 (gas pressure pg0 there) over [0, t_end].
+
+    Returns per bubble: ``t_max``/``R_max`` the largest maximum of R, ``t_min``/``R_min`` the first minimum
+    after it (NaN if none: the same rule as the nuclei kernels' ext record), ``p_peak`` the gas pressure there
+    pg0 (R0 / R_min)^(3k); and the history ``t`` (m,), ``R`` (N, m)."""
+    pos = np.asarray(pos, float).reshape(-1, 3)
+    R0 = np.asarray(R0, float)
+    pg0 = np.asarray(pg0, float)
+    n = len(R0)
+    M = influence_matrix(pos, list(mirrors))
+    L = liquid
+    rho, c, mu, k = L.rho, L.c, L.mu, L.k
+
+    def rhs(t, y):
+        R, U = y[:n], y[n:]
+        pg = pg0 * (R0 / R) ** (3.0 * k)
+        pB = pg + L.pv - 2.0 * L.sigma / R - 4.0 * mu * U / R
+        dpB = -3.0 * k * pg * U / R + 2.0 * L.sigma * U / R**2 + 4.0 * mu * U**2 / R**2
+        f = 1.0 + U / c
+        A = (f[:, None] * M) * (R**2)[None, :]
+        A[np.diag_indices(n)] += (1.0 - U / c) * R + 4.0 * mu / (rho * c)
+        b = (f * (pB - p_inf(t) - rho * (M @ (2.0 * R * U**2))) / rho - 1.5 * (1.0 - U / (3.0 * c)) * U**2
+             + R / (rho * c) * (dpB - dp_inf(t)))
+        return np.concatenate([U, np.linalg.solve(A, b)])
+
+    atol = np.concatenate([np.full(n, 1e-13), np.full(n, 1e-6)])
+    sol = solve_ivp(rhs, (0.0, t_end), np.concatenate([R0, np.zeros(n)]), method="RK45", rtol=rtol, atol=atol,
+                    max_step=max_step)
+    t, R, U = sol.t, sol.y[:n], sol.y[n:]
+    out = {k_: np.full(n, math.nan) for k_ in ("t_max", "R_max", "t_min", "R_min", "p_peak")}
+    for i in range(n):
+        u0, u1 = U[i, :-1], U[i, 1:]
+        th = np.diff(t) * u0 / np.where(u0 != u1, u0 - u1, 1.0)
+        Rx = R[i, :-1] + 0.5 * u0 * th
+        tx = t[:-1] + th
+        maxima = np.flatnonzero((u0 > 0) & (u1 <= 0))
+        if len(maxima) == 0:
+            continue
+        j = maxima[np.argmax(Rx[maxima])]
+        out["t_max"][i], out["R_max"][i] = tx[j], Rx[j]
+        minima = np.flatnonzero((u0 < 0) & (u1 >= 0) & (np.arange(len(u0)) > j))
+        if len(minima):
+            m = minima[0]
+            out["t_min"][i], out["R_min"][i] = tx[m], Rx[m]
+            out["p_peak"][i] = pg0[i] * (R0[i] / Rx[m]) ** (3.0 * k)
+    out["t"], out["R"] = t, R
+    return out
+
+
+__all__ = ["Liquid", "image_operators", "influence_matrix", "interacting_cloud"]
