@@ -186,9 +186,9 @@ class DistributedNucleiSolver(NucleiSolver):
         return int(self.dec.allreduce(int(self.maxima.numpy()[0]), "max"))
 
     def max_dt(self) -> float:
-        self.rate.assign(np.array([self.dec.allreduce(float(self.rate.numpy()[0]), "max")]))
-        self.omega.assign(np.array([self.dec.allreduce(float(self.omega.numpy()[0]), "max")]))
-        return super().max_dt()
+        """The smallest of every rank's NucleiSolver.max_dt: its limits fall with maxima over the nuclei (or
+        cells), so the minimum over ranks is the limit of the global maxima, exactly the one-rank value."""
+        return float(self.dec.allreduce(super().max_dt(), "min"))
 
     def take_counters(self) -> tuple[int, int]:
         hits, gone = super().take_counters()

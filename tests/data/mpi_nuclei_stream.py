@@ -5,9 +5,9 @@ extrapolation (open) sides in x and y, symmetry planes at z_lo and z_hi.  26 nuc
 equilibrium at 0.2 MPa (they grow in the 0.1 MPa stream, two-way: their volume rate and drag reaction
 drive the fluid), moving with the stream: rows placed just upstream of x = 160 um (the block face of a
 2- and of a 2 x 2-rank split) and of y = 120 um (the second face of the 2 x 2 split), which they cross
-over the run (the stream moves them 16 um in x and 10 um in y, the cells are 20 um), three near x_hi that
+over the 60 ns run (the stream moves them 9 um in x and 6 um in y, the cells are 20 um), three near x_hi that
 leave the grid (removed), one on the z_lo symmetry plane (share 1/2), others near z_lo (stencils folded
-at the plane) and near the corners of the blocks; nuclei injected through x_lo at 5e7 1/s.
+at the plane) and near the corners of the blocks; nuclei injected through x_lo at 8.5e7 1/s (5 over the run).
 kernel_width 1.5: sigma = 1.5 dx, stencils of +-5 cells, wider than the 2-cell fluid halo and about
 as wide as the blocks (6 cells in y on 2 x 2 ranks).
 """
@@ -26,10 +26,10 @@ U = (150.0, -100.0, 0.0)
 def _positions() -> np.ndarray:
     rng = np.random.default_rng(19)
     rows = [
-        np.column_stack([np.full(6, 146e-6), np.linspace(30e-6, 210e-6, 6), rng.uniform(5e-6, 150e-6, 6)]),
-        np.column_stack([np.linspace(30e-6, 290e-6, 6), np.full(6, 127e-6), rng.uniform(5e-6, 150e-6, 6)]),
-        np.array([[152e-6, 126e-6, 40e-6], [158e-6, 121e-6, 3e-6], [305e-6, 60e-6, 80e-6], [312e-6, 180e-6, 20e-6],
-                  [316e-6, 100e-6, 120e-6], [100e-6, 60e-6, 0.0], [40e-6, 225e-6, 155e-6], [250e-6, 15e-6, 8e-6]]),
+        np.column_stack([np.full(6, 153e-6), np.linspace(30e-6, 210e-6, 6), rng.uniform(5e-6, 150e-6, 6)]),
+        np.column_stack([np.linspace(30e-6, 290e-6, 6), np.full(6, 124.5e-6), rng.uniform(5e-6, 150e-6, 6)]),
+        np.array([[155e-6, 124e-6, 40e-6], [158e-6, 121e-6, 3e-6], [313e-6, 60e-6, 80e-6], [315e-6, 180e-6, 20e-6],
+                  [317e-6, 100e-6, 120e-6], [100e-6, 60e-6, 0.0], [40e-6, 225e-6, 155e-6], [250e-6, 15e-6, 8e-6]]),
         rng.uniform((10e-6, 10e-6, 10e-6), (300e-6, 230e-6, 150e-6), (6, 3)),
     ]
     return np.concatenate(rows)
@@ -48,12 +48,12 @@ def make_case(**overrides) -> Case:
     R0 = np.linspace(3e-6, 6e-6, len(pos))
     bubbles = tuple(Nucleus(position=tuple(float(v) for v in x), R0=float(r), velocity=U, equilibrium_pressure=2.0e5)
                     for x, r in zip(pos, R0))
-    inflow = InflowInjection(side="x_lo", lo=(0.0, 20e-6, 20e-6), hi=(0.0, 220e-6, 140e-6), rate=5e7, velocity=U,
+    inflow = InflowInjection(side="x_lo", lo=(0.0, 20e-6, 20e-6), hi=(0.0, 220e-6, 140e-6), rate=8.5e7, velocity=U,
                              size=SizeConfig(distribution=SizeDistribution.LOG_NORMAL, R_median=3e-6, ln_sigma=0.3,
                                              R_min=1e-6, R_max=6e-6))
     nuclei = NucleiConfig(bubbles=bubbles, inflow=inflow, gravity=(0.0, 0.0, 0.0), kernel_width=1.5)
     case = Case(name="mpi_nuclei_stream", description="two-way nuclei carried across MPI block faces (test)",
-                time=TimeConfig(t_end=1.0e-7, cfl=0.3), output=OutputConfig(samples=5, checkpoints=0, plots=False),
+                time=TimeConfig(t_end=6.0e-8, cfl=0.3), output=OutputConfig(samples=5, checkpoints=0, plots=False),
                 liquid=LiquidConfig(), driving=DrivingPressure(kind=DriveKind.CONSTANT, p0=1.0e5),
                 fluid=fluid, nuclei=nuclei)
     return apply_overrides(case, overrides)
