@@ -40,7 +40,7 @@ from ..contracts import BlowUp, add_source
 from ..grid import Grid
 from ..kernels.nuclei.blocks import block_kernels_for
 from ..parallel import Decomposition
-from ..parallel.lagrange import CellOwners, exchange, gather_wide, inside, provided_box, reach_box
+from ..parallel.lagrange import CellOwners, box_slices, exchange, gather_wide, inside, intersect, reach_box
 from ..schema import ConfigError
 from .adapter import SIDES, NucleiModule
 from .options import NucleiReport
@@ -198,21 +198,23 @@ class DistributedNucleiSolver(NucleiSolver):
 
     # -------------------------------------------------------- operations
     def _wide(self, w, nmat: int, width: int):
-        """(p, u, alpha) on this block grown by ``width`` cells, from the ranks that hold them: (array, box)."""
-        dec, (blo, _bhi) = self.dec, self.box
-        h = self.grid.halos
-        pbox = provided_box(dec, dec.rank, 1)
-        sl = tuple(slice(pbox[0][a] - blo[a] + h[a], pbox[1][a] - blo[a] + h[a]) for a in (2, 1, 0))
-        wh = w.numpy()
-        ip, iu = 2 * nmat + 3, 2 * nmat
-        shape = tuple(pbox[1][a] - pbox[0][a] for a in (2, 1, 0))
-        mine = np.zeros((5,) + shape, dtype=np.float64)
-        mine[0] = wh[(ip,) + sl]
-        mine[1:4] = wh[(slice(iu, iu + 3),) + sl]
-        nb = self.block_info.cells
-        inner = tuple(slice(blo[a] - pbox[0][a], blo[a] - pbox[0][a] + nb[a]) for a in (2, 1, 0))
-        mine[(4,) + inner] = self.field.numpy()[0]
-        return gather_wide(dec, mine, width, ghost=1)
+        """(p, u, alpha) on this block grown by ``width`` cells, from the ranks that hold them: (array, box).
+        Each rank copies to the host only the boxes that others (and itself) need."""
+        dec, blo, h = self.dec, self.box[0], self.grid.halos
+        iu = 2 * nmat  # rows iu .. iu + 2 are u, iu + 3 is p (gpucav.kernels.fluid layout)
+
+        def piece(box):
+            shape = tuple(box[1][a] - box[0][a] for a in (2, 1, 0))
+            out = np.zeros((5,) + shape, dtype=np.float64)
+            padded = tuple(slice(box[0][a] - blo[a] + h[a], box[1][a] - blo[a] + h[a]) for a in (2, 1, 0))
+            prim = wp.clone(w[(slice(iu, iu + 4),) + padded]).numpy()
+            out[0], out[1:4] = prim[3], prim[0:3]
+            inner = intersect(box, self.box)  # the deposited field has no ghost layer (the kernels never read one)
+            if inner is not None:
+                out[(4,) + box_slices(inner, box[0])] = wp.clone(self.field[(0,) + box_slices(inner, blo)]).numpy()
+            return out
+
+        return gather_wide(dec, piece, 5, width, ghost=1)
 
     def sample(self, w, nmat: int, dt: float = 0.0) -> None:
         """NucleiSolver.sample for this block's nuclei, from the wide (p, u, alpha) array (collective)."""

@@ -94,20 +94,21 @@ def wide_box(dec: Decomposition, rank: int, width: int, ghost: int):
             tuple(min(hi[a] + width, n[a] + ghost) if a < dim else 1 for a in range(3)))
 
 
-def gather_wide(dec: Decomposition, provided: np.ndarray, width: int, ghost: int = 1):
-    """This rank's block grown by ``width`` cells, (v, z, y, x), assembled from every rank's ``provided``
-    array (its ``provided_box``); returns (array, box).  Cells outside the grid and its ghost layer are 0.
-    Collective."""
+def gather_wide(dec: Decomposition, piece, nvar: int, width: int, ghost: int = 1, dtype=np.float64):
+    """This rank's block grown by ``width`` cells, (nvar, z, y, x), from every rank's data: ``piece(box)``
+    returns this rank's values (nvar, z, y, x) on a box inside its ``provided_box``, and is asked only for
+    the parts some rank's wide box needs (on a GPU: small device-to-host copies).  Returns (array, box);
+    cells outside the grid and its ghost layer are 0.  Collective."""
     me = dec.rank
     mine = provided_box(dec, me, ghost)
     out = {}
     for r in range(dec.size):
         part = intersect(mine, wide_box(dec, r, width, ghost))
         if part is not None:
-            out[r] = (part, np.ascontiguousarray(provided[(slice(None),) + box_slices(part, mine[0])]))
+            out[r] = (part, np.ascontiguousarray(piece(part), dtype=dtype))
     want = wide_box(dec, me, width, ghost)
     shape = tuple(want[1][a] - want[0][a] for a in (2, 1, 0))
-    wide = np.zeros((provided.shape[0],) + shape, dtype=provided.dtype)
+    wide = np.zeros((nvar,) + shape, dtype=dtype)
     for got in exchange(dec, out):
         if got is not None:
             box, values = got
