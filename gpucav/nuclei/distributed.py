@@ -342,6 +342,7 @@ class DistributedNucleiModule(NucleiModule):
                                     real=whole.k.real, device=whole.device)
         s.used = whole.used
         s.take({name: getattr(whole, name).numpy()[: whole.used].copy() for name in MOVING})
+        s.migrate()  # the device's home cells decide ownership (the host's floor agrees; this makes sure)
         self.solver = s
         del whole
         if self.cfg.two_way:  # as on one rank: the seeded nuclei are in the mixture from t = 0
