@@ -13,6 +13,7 @@ rank, ends bitwise where the one-rank run ends.
 """
 from __future__ import annotations
 
+import dataclasses
 import importlib.util
 import json
 import os
@@ -26,8 +27,11 @@ import pytest
 
 from gpucav import cases
 from gpucav.device import select
+from gpucav.fluid.options import Geometry
 from gpucav.io import h5
+from gpucav.nuclei.distributed import DistributedNucleiModule
 from gpucav.runner import run_case
+from gpucav.schema import ConfigError
 
 HERE = Path(__file__).resolve().parent
 CASE = str(HERE / "data" / "mpi_nuclei_stream.py")
@@ -143,3 +147,14 @@ def test_whole_run_on_more_ranks_bitwise(runs, tmp_path, ranks):
     """From t = 0 on 4 ranks (2 x 2), and on 3 (x split 6 | 5 | 5: the +-6-cell sampling box of a block reaches
     through the next block into the one after it)."""
     assert_same_run(run(ranks, tmp_path / f"ranks{ranks}"), runs[1])
+
+
+def test_what_is_not_decomposed_is_refused_with_the_field_named():
+    """r-z nuclei and nucleus <-> gas conversion stop a several-rank run at once (ConfigError: exit code 2 on
+    every rank, the message names the section); checked before any MPI call, so one process shows it."""
+    base = cases.build(CASE, {})
+    rz = dataclasses.replace(base, fluid=dataclasses.replace(base.fluid, geometry=Geometry.AXISYMMETRIC))
+    with pytest.raises(ConfigError, match="nuclei: on several MPI ranks only on a 3D grid"):
+        DistributedNucleiModule(rz, select("cpu"))
+    with pytest.raises(ConfigError, match="nuclei.conversion: not supported on several MPI ranks"):
+        DistributedNucleiModule(cases.build("nuclei_conversion", {}), select("cpu"))
