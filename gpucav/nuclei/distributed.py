@@ -23,8 +23,10 @@ checkpoints) are computed on rank 0 by NucleiModule's own code from the whole st
 (so a checkpoint is exactly a one-rank checkpoint: it restarts on any rank count, one included).
 
 Not decomposed (a clear error): the r-z nuclei (ring kernels) and nucleus <-> resolved-gas conversion.
-Host staging only: the exchanges go through NumPy buffers (mpi4py alltoall of pickled arrays), and the
-migration and the deposit's sort run on the host; fine on CPU ranks, a cost on GPUs (see the notes).
+Host staging only: the exchanges go through NumPy buffers (mpi4py alltoall of pickled arrays).  What crosses
+to the host per step: the active flags and home cells of the block's nuclei, the rows of the nuclei that
+leave or are ghosts elsewhere, the sampling boxes other ranks need; a migration also rewrites the block's
+slot range from the host (the deposit's sort stays on the device: kernels/nuclei/block_sort.py).
 """
 from __future__ import annotations
 
@@ -38,6 +40,7 @@ import warp as wp
 from .. import parallel
 from ..contracts import BlowUp, add_source
 from ..grid import Grid
+from ..kernels.nuclei.block_sort import block_sort_kernels
 from ..kernels.nuclei.blocks import block_kernels_for
 from ..parallel import Decomposition
 from ..parallel.lagrange import CellOwners, box_slices, exchange, gather_wide, inside, intersect, reach_box
@@ -49,8 +52,10 @@ from .solver import STATE_FIELDS, GridInfo, NucleiSolver
 #: per-nucleus arrays that move with a nucleus to its new owner: its state and its last samples (the step
 #: and the deposit after the migration read them)
 MOVING = STATE_FIELDS + ("p_new", "u_s", "gp_s", "om_s", "a_s")
-#: what a ghost copy carries for the deposit
-DEPOSIT = ("pos", "sigma", "home", "znorm", "vol", "vrate", "force", "vacc", "ident")
+#: what a ghost copy carries for the deposit, with its Warp type
+DEPOSIT_TYPES = {"pos": wp.vec3d, "sigma": wp.float64, "home": wp.vec3i, "znorm": wp.vec3d, "vol": wp.float64,
+                 "vrate": wp.float64, "force": wp.vec3d, "vacc": wp.float64, "ident": wp.int32}
+DEPOSIT = tuple(DEPOSIT_TYPES)
 EXT_DEFAULT = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1e30)  # a fresh slot's extrema row (NucleiSolver.__init__)
 
 
@@ -97,7 +102,8 @@ class DistributedNucleiSolver(NucleiSolver):
         self._hi, self._n, self._h = wp.vec3d(*grid.hi), wp.vec3i(*grid.cells), wp.vec3i(*grid.halos)
         self._sides = wp.vec2i(sum(code << (2 * i) for i, code in enumerate(grid.sides)), 0)
         self.dec, self.owners, self.box = dec, CellOwners(dec), (blo, bhi)
-        self.kb = block_kernels_for(real)
+        self.kb, self.ks = block_kernels_for(real), block_sort_kernels()
+        self._buf, self._buf_rows = {}, 0  # the deposit's device work arrays
         self.count = 0  # slots in use on this rank
         self.broken_total = 0  # broken radii over all ranks in the last step
         self._proto = {name: getattr(self, name).numpy()[:0].copy() for name in MOVING}
@@ -239,51 +245,87 @@ class DistributedNucleiSolver(NucleiSolver):
         super().step(t, dt)
         self.migrate()
 
+    def _rows(self, idx: np.ndarray) -> dict[str, np.ndarray]:
+        """The deposit data of local slots ``idx``, gathered on the device (only these rows go to the host)."""
+        dev, m = self.device, len(idx)
+        where = wp.array(np.ascontiguousarray(idx, dtype=np.int32), dtype=wp.int32, device=dev)
+        out = {}
+        for name, dt in DEPOSIT_TYPES.items():
+            dst = wp.empty(m, dtype=dt, device=dev)
+            wp.launch(self.ks.take[dt], dim=m, device=dev, inputs=[where, getattr(self, name)], outputs=[dst])
+            out[name] = dst.numpy()
+        return out
+
+    def _buffers(self, m: int) -> dict:
+        """Device work arrays of the deposit for m rows (grown on demand, kept between steps)."""
+        if m > self._buf_rows:
+            rows = max(m, 2 * self._buf_rows, 16)
+            dev = self.device
+            self._buf = {name: wp.empty(rows, dtype=dt, device=dev) for name, dt in DEPOSIT_TYPES.items()}
+            self._buf["active"] = wp.empty(rows, dtype=wp.int32, device=dev)
+            self._buf.update({f"sorted_{name}": wp.empty(rows, dtype=dt, device=dev)
+                              for name, dt in DEPOSIT_TYPES.items() if name != "ident"})
+            self._buf.update({name: wp.empty(2 * rows, dtype=wp.int32, device=dev)
+                              for name in ("keys", "values", "keys2", "values2")})
+            self._buf_rows = rows
+        return self._buf
+
     def deposit(self) -> None:
-        """NucleiSolver.deposit into this block's cells from its own and the ghost nuclei (collective)."""
-        k = self.k
+        """NucleiSolver.deposit into this block's cells from its own and the ghost nuclei (collective): own rows
+        and the ghosts received go into one device list, sorted by ident, then stably by home cell (two radix
+        sorts), and the gather walks each cell's nuclei in that order."""
+        k, ks, dev = self.k, self.ks, self.device
         self.prepare()
-        wp.launch(k.bubble_sources, dim=self.capacity, device=self.device,
+        wp.launch(k.bubble_sources, dim=self.capacity, device=dev,
                   inputs=[self.R, self.Rd, self.vel, self.share, self.active, self.u_s, self.om_s, self.L],
                   outputs=[self.vol, self.vrate, self.force])
-        wp.launch(k.volume_acceleration, dim=self.capacity, device=self.device,
+        wp.launch(k.volume_acceleration, dim=self.capacity, device=dev,
                   inputs=[self.R, self.Rd, self.Rdd, self.share, self.active], outputs=[self.vacc])
         self.t_field = self.t_next
         reach = self.global_reach()
         n, cells = self.count, self.grid.cells
         act = self.active.numpy()[:n] != 0
-        own = {name: getattr(self, name).numpy()[:n][act] for name in DEPOSIT}
+        home = self.home.numpy()[:n]
         out = {}
         for r, block in enumerate(self.owners.blocks):
             if r != self.dec.rank:
-                pick = inside(own["home"], reach_box(block, reach, cells))
-                if pick.any():
-                    out[r] = {k: v[pick] for k, v in own.items()}
-        parts = [own] + [g for g in exchange(self.dec, out) if g is not None]
-        dep = {k: np.concatenate([p[k] for p in parts]) for k in DEPOSIT}
+                pick = np.flatnonzero(act & inside(home, reach_box(block, reach, cells)))
+                if len(pick):
+                    out[r] = self._rows(pick)
+        ghosts = [g for g in exchange(self.dec, out) if g is not None]
+        g = sum(len(x["ident"]) for x in ghosts)
+        m = n + g
+        buf = self._buffers(m)
+        for name in DEPOSIT + ("active",):
+            if n:
+                wp.copy(buf[name], getattr(self, name), 0, 0, n)
+            if g:
+                rows = (np.ones(g, dtype=np.int32) if name == "active"
+                        else np.concatenate([x[name] for x in ghosts]))
+                buf[name][n:m].assign(np.ascontiguousarray(rows))
         elo, ehi = reach_box(self.box, reach, cells)
         en = tuple(ehi[a] - elo[a] for a in range(3))
-        hm = dep["home"].astype(np.int64)
-        key = ((hm[:, 2] - elo[2]) * en[1] + (hm[:, 1] - elo[1])) * en[0] + (hm[:, 0] - elo[0])
-        order = np.lexsort((dep["ident"], key))  # by home cell, then ident: the one-rank (cell, slot) order
-        key = key[order]
         ncell = en[0] * en[1] * en[2]
-        start = np.searchsorted(key, np.arange(ncell), "left").astype(np.int32)
-        end = np.searchsorted(key, np.arange(ncell), "right").astype(np.int32)
-        dev = self.device
-
-        def arr(name, dtype):
-            a = dep[name][order]
-            if len(a) == 0:  # an empty block: one unused entry (start == end everywhere)
-                a = np.zeros((1,) + a.shape[1:], dtype=a.dtype)
-            return wp.array(np.ascontiguousarray(a), dtype=dtype, device=dev)
-
+        start = wp.zeros(ncell + 1, dtype=wp.int32, device=dev)
+        end = wp.zeros(ncell + 1, dtype=wp.int32, device=dev)
+        if m:
+            wp.launch(ks.ident_keys, dim=m, device=dev, inputs=[buf["ident"], buf["active"]],
+                      outputs=[buf["keys"], buf["values"]])
+            wp.utils.radix_sort_pairs(buf["keys"], buf["values"], m)
+            wp.launch(ks.cell_keys, dim=m, device=dev,
+                      inputs=[buf["values"], buf["home"], buf["active"], wp.vec3i(*elo), wp.vec3i(*en)],
+                      outputs=[buf["keys2"], buf["values2"]])
+            wp.utils.radix_sort_pairs(buf["keys2"], buf["values2"], m)
+            wp.launch(k.cell_ranges, dim=m, device=dev, inputs=[buf["keys2"], m], outputs=[start, end])
+            for name, dt in DEPOSIT_TYPES.items():
+                if name != "ident":
+                    wp.launch(ks.take[dt], dim=m, device=dev, inputs=[buf["values2"], buf[name]],
+                              outputs=[buf[f"sorted_{name}"]])
+        srt = {name: buf[f"sorted_{name}"] for name in DEPOSIT_TYPES if name != "ident"}
         nx, ny, nz = self.block_info.cells
         wp.launch(self.kb.deposit_gather_block, dim=(nz, ny, nx), device=dev,
-                  inputs=[wp.array(start, dtype=wp.int32, device=dev), wp.array(end, dtype=wp.int32, device=dev),
-                          arr("pos", wp.vec3d), arr("sigma", wp.float64), arr("home", wp.vec3i), arr("znorm", wp.vec3d),
-                          arr("vol", wp.float64), arr("vrate", wp.float64), arr("force", wp.vec3d),
-                          arr("vacc", wp.float64), self._lo, self._dx, self._n, int(self.cfg.max_stencil), reach,
+                  inputs=[start, end, srt["pos"], srt["sigma"], srt["home"], srt["znorm"], srt["vol"], srt["vrate"],
+                          srt["force"], srt["vacc"], self._lo, self._dx, self._n, int(self.cfg.max_stencil), reach,
                           wp.vec3i(*self.box[0]), wp.vec3i(*elo), wp.vec3i(*en)],
                   outputs=[self.field])
 
