@@ -25,8 +25,8 @@ checkpoints) are computed on rank 0 by NucleiModule's own code from the whole st
 Not decomposed (a clear error): the r-z nuclei (ring kernels) and nucleus <-> resolved-gas conversion.
 Host staging only: the exchanges go through NumPy buffers (mpi4py alltoall of pickled arrays).  What crosses
 to the host per step: the active flags and home cells of the block's nuclei, the rows of the nuclei that
-leave or are ghosts elsewhere, the sampling boxes other ranks need; a migration also rewrites the block's
-slot range from the host (the deposit's sort stays on the device: kernels/nuclei/block_sort.py).
+leave or are ghosts elsewhere, the arrivals, the sampling boxes other ranks need (the deposit's sort and the
+slots a migration frees are handled on the device: kernels/nuclei/block_sort.py).
 """
 from __future__ import annotations
 
@@ -158,29 +158,56 @@ class DistributedNucleiSolver(NucleiSolver):
         self.used += m
         self.take(rec)
 
+    def _take(self, name: str, where) -> wp.array:
+        """Rows ``where`` (a device int32 array) of the per-nucleus array ``name``, on the device."""
+        src = getattr(self, name)
+        m = where.shape[0]
+        if src.ndim == 2:
+            dst = wp.empty((m, src.shape[1]), dtype=src.dtype, device=self.device)
+            wp.launch(self.ks.take_rows2d, dim=dst.shape, device=self.device, inputs=[where, src], outputs=[dst])
+        else:
+            dst = wp.empty(m, dtype=src.dtype, device=self.device)
+            wp.launch(self.ks.take[src.dtype], dim=m, device=self.device, inputs=[where, src], outputs=[dst])
+        return dst
+
+    def _index(self, idx: np.ndarray) -> wp.array:
+        return wp.array(np.ascontiguousarray(idx, dtype=np.int32), dtype=wp.int32, device=self.device)
+
     def migrate(self) -> None:
-        """Active nuclei whose home cell left the block move to its owner (collective)."""
+        """Active nuclei whose home cell left the block move to its owner (collective).  Only their rows cross
+        to the host; the slots they leave are filled on the device with the last stayers, arrivals go after."""
         self.prepare()
         n = self.count
         act = self.active.numpy()[:n] != 0
         home = self.home.numpy()[:n]
         away = act & ~inside(home, self.box)
-        out, rec = {}, None
-        if away.any():
-            rec = self.read()
-            idx = np.flatnonzero(away)
+        idx = np.flatnonzero(away)
+        out = {}
+        if len(idx):
+            where = self._index(idx)
+            rec = {name: self._take(name, where).numpy() for name in MOVING}
             dest = self.owners(home[idx])
             for r in np.unique(dest):
-                pick = idx[dest == r]
+                pick = dest == r
                 out[int(r)] = {k: v[pick] for k, v in rec.items()}
         arrivals = [g for g in exchange(self.dec, out) if g is not None]
         if not out and not arrivals:
             return
-        rec = self.read() if rec is None else rec
-        parts = [{k: v[~away] for k, v in rec.items()}] + arrivals
-        merged = {k: np.concatenate([p[k] for p in parts]) for k in MOVING}
-        m = len(merged["R"])
-        self.write(merged, 0)
+        keep = n - len(idx)
+        holes = idx[idx < keep]
+        movers = np.flatnonzero(~away[keep:]) + keep  # stayers beyond the kept range fill the holes
+        if len(holes):
+            src, dst = self._index(movers), self._index(holes)
+            for name in MOVING:
+                rows, arr = self._take(name, src), getattr(self, name)
+                if arr.ndim == 2:
+                    wp.launch(self.ks.put_rows2d, dim=rows.shape, device=self.device, inputs=[dst, rows], outputs=[arr])
+                else:
+                    wp.launch(self.ks.put[arr.dtype], dim=len(holes), device=self.device, inputs=[dst, rows],
+                              outputs=[arr])
+        new = {k: np.concatenate([a[k] for a in arrivals]) for k in MOVING} if arrivals else self.blank(0)
+        m = keep + len(new["R"])
+        self.write(new, keep)
         if m < n:
             self.write(self.blank(n - m), m)
         self.count = m

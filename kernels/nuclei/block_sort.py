@@ -1,5 +1,5 @@
-"""Device-side helpers of the nuclei's MPI deposit (gpucav/nuclei/distributed.py): row gathers by index and the
-two sort keys that order a block's own and ghost nuclei by (home cell, ident) with two stable radix sorts.
+"""Device-side helpers of the nuclei on MPI blocks (gpucav/nuclei/distributed.py): row gathers and scatters by
+index (ghost rows, migrating nuclei, filling the slots they leave) and the two sort keys that order a block's own and ghost nuclei by (home cell, ident) with two stable radix sorts.
 
 Pass 1 sorts the rows by ident (``ident_keys``), pass 2 stably by home cell in the block grown by the reach
 (``cell_keys``), so that each cell's nuclei follow in ident order: one rank's (cell, slot) order, since one
@@ -43,7 +43,41 @@ def block_sort_kernels() -> SimpleNamespace:
         t = wp.tid()
         dst[t] = src[idx[t]]
 
+    @wp.kernel(module=M, enable_backward=False)
+    def take_rows2d(idx: wp.array(dtype=wp.int32), src: wp.array2d(dtype=f64), dst: wp.array2d(dtype=f64)):
+        """dst[t, c] = src[idx[t], c] (launch over dst's shape)."""
+        t, c = wp.tid()
+        dst[t, c] = src[idx[t], c]
+
+    @wp.kernel(module=M, enable_backward=False)
+    def put_f64(idx: wp.array(dtype=wp.int32), src: wp.array(dtype=f64), dst: wp.array(dtype=f64)):
+        """dst[idx[t]] = src[t] (and so for the other row types below; idx without repeats)."""
+        t = wp.tid()
+        dst[idx[t]] = src[t]
+
+    @wp.kernel(module=M, enable_backward=False)
+    def put_vec3d(idx: wp.array(dtype=wp.int32), src: wp.array(dtype=wp.vec3d), dst: wp.array(dtype=wp.vec3d)):
+        t = wp.tid()
+        dst[idx[t]] = src[t]
+
+    @wp.kernel(module=M, enable_backward=False)
+    def put_vec3i(idx: wp.array(dtype=wp.int32), src: wp.array(dtype=wp.vec3i), dst: wp.array(dtype=wp.vec3i)):
+        t = wp.tid()
+        dst[idx[t]] = src[t]
+
+    @wp.kernel(module=M, enable_backward=False)
+    def put_i32(idx: wp.array(dtype=wp.int32), src: wp.array(dtype=wp.int32), dst: wp.array(dtype=wp.int32)):
+        t = wp.tid()
+        dst[idx[t]] = src[t]
+
+    @wp.kernel(module=M, enable_backward=False)
+    def put_rows2d(idx: wp.array(dtype=wp.int32), src: wp.array2d(dtype=f64), dst: wp.array2d(dtype=f64)):
+        t, c = wp.tid()
+        dst[idx[t], c] = src[t, c]
+
     ns.take = {wp.float64: take_f64, wp.vec3d: take_vec3d, wp.vec3i: take_vec3i, wp.int32: take_i32}
+    ns.put = {wp.float64: put_f64, wp.vec3d: put_vec3d, wp.vec3i: put_vec3i, wp.int32: put_i32}
+    ns.take_rows2d, ns.put_rows2d = take_rows2d, put_rows2d
 
     @wp.kernel(module=M, enable_backward=False)
     def ident_keys(ident: wp.array(dtype=wp.int32), active: wp.array(dtype=wp.int32), keys: wp.array(dtype=wp.int32),
