@@ -117,7 +117,7 @@ class DistributedNucleiSolver(NucleiSolver):
 
     def read(self, names=MOVING, n: int | None = None) -> dict[str, np.ndarray]:
         n = self.count if n is None else n
-        return {name: getattr(self, name).numpy()[:n].copy() for name in names}
+        return {name: getattr(self, name)[:n].numpy().copy() for name in names}  # n rows cross, not capacity
 
     def write(self, rec: dict[str, np.ndarray], start: int) -> None:
         m = len(rec["R"])
@@ -178,8 +178,8 @@ class DistributedNucleiSolver(NucleiSolver):
         to the host; the slots they leave are filled on the device with the last stayers, arrivals go after."""
         self.prepare()
         n = self.count
-        act = self.active.numpy()[:n] != 0
-        home = self.home.numpy()[:n]
+        act = self.active[:n].numpy() != 0
+        home = self.home[:n].numpy()
         away = act & ~inside(home, self.box)
         idx = np.flatnonzero(away)
         out = {}
@@ -311,8 +311,8 @@ class DistributedNucleiSolver(NucleiSolver):
         self.t_field = self.t_next
         reach = self.global_reach()
         n, cells = self.count, self.grid.cells
-        act = self.active.numpy()[:n] != 0
-        home = self.home.numpy()[:n]
+        act = self.active[:n].numpy() != 0
+        home = self.home[:n].numpy()
         out = {}
         for r, block in enumerate(self.owners.blocks):
             if r != self.dec.rank:
