@@ -3,8 +3,7 @@
 The jet, nozzle, wall, grid and disturbances are those of cases/fig08_submerged_jet.py (D = 0.5 mm, V0 = 100 m/s,
 dP = rho V0^2 / 2 = 5 MPa, Re 5e4, wall at 5 D), at an ambient pressure set by the cavitation number
 sigma = (P_amb - P_v) / dP (default 0.3: P_amb = 1.50 MPa).  Nuclei (log-normal radii, median 5 um, ln-sigma 0.3,
-3-20 um, in equilibrium at P_amb; below ~3 um the bubbles ring at > 10 MHz and their coupling
-step limit, nuclei.coupling_cfl, would go below the flow CFL step) are present in the host liquid (``host_density`` per m^3, uniform over the
+3-20 um, in equilibrium at P_amb) are present in the host liquid (``host_density`` per m^3, uniform over the
 domain) and carried in by the jet (``jet_density`` per m^3 of nozzle flow, injected over the orifice disc at
 rate jet_density x pi D^2 / 4 x V0, with the jet speed); they are two-way coupled Euler-Lagrange bubbles
 (eq. 15-17; on the r-z grid 3D points with a ring-kernel deposit, gpucav/nuclei/axisym.py).
@@ -69,12 +68,9 @@ def make_case(sigma: float = 0.3, host_density: float = 3.0e10, jet_density: flo
         rate = jet_density * math.pi * R * R * V0
         inflow = InflowInjection(side="z_lo" if dim3 else "y_lo", lo=(-R, -R, 0.0), hi=(R, R, 0.0), radius=R,
                                  rate=rate, velocity=(0.0, 0.0, V0), size=size, seed=int(seed) + 1)
-        # max_volume_change 0.5 (default 0.05): every collapse would otherwise hold the coupled step of both jets
-        # at ~0.05 R / (3 |R'|) of its last sub-micron radii; on one violent collapse (5 -> 91 um -> collapse at
-        # 6 MPa, dx = 40 um, r-z) it changed R(t) by < 0.1 %, the peak grid pressure it radiates by +6 %, and
-        # halved the steps (coupling_cfl stays at its default)
+        # the coupled step limit is the default nuclei.step_limit 'grid' (from the deposited field): the per-bubble
+        # one ('bubble') held the step of both jets at picoseconds through every sub-micron collapse
         nuc = NucleiConfig(regions=(host,), inflow=inflow, equilibrium_pressure=ambient, gravity=(0.0, 0.0, 0.0),
-                           kernel_width=1.0, max_volume_change=0.5,
-                           conversion=ConversionConfig() if conversion else None)
+                           kernel_width=1.0, conversion=ConversionConfig() if conversion else None)
     case = base.replace(name="fig13_cavitating_jet", description=DESCRIPTION, fluid=fluid, nuclei=nuc)
     return apply_overrides(case, overrides)

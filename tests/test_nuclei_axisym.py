@@ -58,8 +58,10 @@ def test_rz_deposit_is_exact_and_repeats_bitwise():
     Q = (4.0 * np.pi * R0**2 * s.Rd.numpy()[:len(R0)]).sum()
     assert abs((f[0] * vol).sum() - V) / V < 1e-12
     assert abs((f[1] * vol).sum() - Q) / abs(Q) < 1e-12
+    # row 6, the radius density of the step limit, sums to sum R_b the same way
+    assert abs((f[6] * vol).sum() - R0.sum()) / R0.sum() < 1e-12
     # row 4 (third slip component) and row 5 (the volume-rate slope, extrapolated in 3D only) stay 0 in r-z
-    assert f.shape == (6, 1, NZ, NR) and np.all(f[4] == 0.0) and np.all(f[5] == 0.0)
+    assert f.shape == (7, 1, NZ, NR) and np.all(f[4] == 0.0) and np.all(f[5] == 0.0)
     s2, *_ = _solver()
     s2.deposit()
     assert np.array_equal(f, s2.field.numpy())

@@ -80,6 +80,8 @@ def test_deposit_is_exact_and_repeats_bitwise():
     assert abs(f[0].sum() * cv - V) / V < 1e-12
     assert abs(f[1].sum() * cv - Q) / np.abs(share * 4 * np.pi * R0**2 * s.Rd.numpy()[:len(R0)]).sum() < 1e-12
     assert sorted(share[:2]) == [0.25, 0.5]
+    # the radius density (row 6, the step limit's) deposits share^(1/3) R per nucleus (its volume's radius)
+    assert abs(f[6].sum() * cv - (share ** (1 / 3) * R0).sum()) / R0.sum() < 1e-12
     s2, _, _ = _solver()
     s2.deposit()
     assert np.array_equal(f, s2.field.numpy())

@@ -389,7 +389,10 @@ class NucleiModule:
     def load_state_dict(self, d: dict[str, np.ndarray]) -> None:
         s = self.solver
         s.load_host_state({k: d[k] for k in STATE_FIELDS})
-        s.field.assign(np.asarray(d["field"]))
+        fld = np.asarray(d["field"])
+        if fld.shape[0] < s.field.shape[0]:  # a checkpoint from before the radius-density row: zeros until the next deposit
+            fld = np.concatenate([fld, np.zeros((s.field.shape[0] - fld.shape[0],) + fld.shape[1:])])
+        s.field.assign(fld)
         s.p_new.assign(np.asarray(d["p_new"]))
         if "omega" in d:
             s.omega.assign(np.asarray(d["omega"]))

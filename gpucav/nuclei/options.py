@@ -40,6 +40,19 @@ class BubbleSoundSpeed(str, enum.Enum):
     MIXTURE = "mixture"
 
 
+class StepLimit(str, enum.Enum):
+    """How the two-way nuclei limit the coupled flow step (NucleiSolver.max_dt)."""
+
+    # from the deposited field: dt <= coupling_cfl / omega_g, omega_g^2 = 4 pi c^2 max_cells rho_R / (1 - alpha)
+    # (rho_R = sum R_b W_b: the largest eigenvalue of the lagged liquid-compression feedback is bounded by it; a
+    # collapsing nucleus, R -> 0, adds ~nothing), and the void change per step max_cells (|alpha'| dt +
+    # |alpha''| dt^2 / 2) <= max_void_change.  Neither term holds the flow at the last radii of a sub-grid collapse.
+    GRID = "grid"
+    # per bubble (the issue-11 limits): dt <= max_volume_change R / (3 |R'|) and dt <= coupling_cfl / omega_c,
+    # omega_c^2 = 3 (k p_g + alpha rho c^2) / (rho R^2), maxima over all bubbles
+    BUBBLE = "bubble"
+
+
 @dataclass(frozen=True)
 class Nucleus:
     """One nucleus placed by hand."""
@@ -149,9 +162,15 @@ class NucleiConfig:
     atol_radius: float = 1e-12  # absolute tolerance on R and on positions [m]
     atol_velocity: float = 1e-7  # absolute tolerance on the bubble velocity [m/s]
     max_substeps: int = 20000  # sub-step tries per bubble per flow step; past it: 8 forced steps, counted [-]
-    max_volume_change: float = 0.05  # limits the flow step: dt <= this * R / (3 |dR/dt|) (two-way) [-]
-    # limits the flow step (two-way): dt <= this / omega_c, omega_c^2 = 3 (k p_g + alpha rho_l c_l^2) / (rho_l R^2),
-    # the in-phase bubble-liquid oscillation the lagged explicit coupling must resolve [-]
+    step_limit: StepLimit = StepLimit.GRID  # how the two-way nuclei limit the flow step (see StepLimit)
+    # step_limit 'bubble': dt <= this * R / (3 |dR/dt|) over all bubbles [-]
+    max_volume_change: float = 0.05
+    # step_limit 'grid': the deposited void fraction may change by at most this per flow step in any cell (the
+    # rate held / extrapolated over the step makes the liquid's compression err by up to that change) [-]
+    max_void_change: float = 0.02
+    # limits the flow step (two-way): dt <= this / omega, the in-phase bubble-liquid oscillation the lagged
+    # explicit coupling must resolve; 'grid': omega_g from the radius density, 'bubble': omega_c^2 =
+    # 3 (k p_g + alpha rho_l c_l^2) / (rho_l R^2) per bubble (see StepLimit) [-]
     coupling_cfl: float = 0.4
     alpha_max: float = 0.5  # void fraction used in the sources is clipped here [-]
     reference_ode: bool = False  # summary: compare nucleus 0 with the gpucav.bubble Keller-Herring ODE at p = driving
@@ -168,6 +187,7 @@ class NucleiConfig:
         p += in_range(self.rtol, "rtol", 1e-12, 1e-2) + positive(self.atol_radius, "atol_radius", "m")
         p += positive(self.atol_velocity, "atol_velocity", "m/s") + in_range(self.max_substeps, "max_substeps", 8, 10**8)
         p += positive(self.max_volume_change, "max_volume_change") + in_range(self.alpha_max, "alpha_max", 0.0, 0.9)
+        p += in_range(self.max_void_change, "max_void_change", 1e-6, 0.5)
         p += positive(self.equilibrium_pressure, "equilibrium_pressure", "Pa") + in_range(self.capacity, "capacity", 0, 10**9)
         p += in_range(self.shells, "shells", 1, 1000) + positive(self.coupling_cfl, "coupling_cfl")
         if self.cloud_radius < 0:
@@ -209,4 +229,4 @@ def check_case(case) -> list[str]:
     return p
 
 
-__all__ = ["BubbleSoundSpeed", "ConversionConfig", "NucleiConfig", "NucleiReport", "Nucleus", "SeedRegion", "InflowInjection", "SizeConfig", "SizeDistribution", "check_case"]
+__all__ = ["BubbleSoundSpeed", "ConversionConfig", "NucleiConfig", "NucleiReport", "Nucleus", "SeedRegion", "InflowInjection", "SizeConfig", "SizeDistribution", "StepLimit", "check_case"]

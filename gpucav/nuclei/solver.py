@@ -23,7 +23,7 @@ import numpy as np
 import warp as wp
 
 from ..kernels.nuclei import NFIELD, kernels_for
-from .options import NucleiConfig
+from .options import NucleiConfig, StepLimit
 
 SIDE_CODES = {"wall": 1, "no_slip_wall": 1, "nozzle": 1, "symmetry": 2}  # nozzle: the plate (and orifice) reflect
 STATE_FIELDS = ("pos", "vel", "R", "Rd", "Rdd", "R0", "pg0", "share", "active", "ident", "onplane", "hlast",
@@ -88,6 +88,8 @@ class NucleiSolver:
         self.maxima = z(wp.int32, 1)
         self.rate = z(f64, 1)
         self.omega = z(f64, 1)  # largest coupled oscillation frequency omega_c after the last step [1/s]
+        self.grid_rates = z(f64, 3)  # step_limit 'grid': max |alpha'|, max |alpha''|, max 4 pi rho_R / (1 - alpha)
+        self.limits = (math.inf, math.inf)  # the last max_dt's two limits (void or volume change, coupling) [s]
         self.counters = z(wp.int32, 3)  # sub-step cap hits, removals, broken radii (non-finite or <= 0)
         self.broken = 0  # broken radii in the last step (take_counters)
         self.substeps = z(wp.int32)
@@ -220,14 +222,52 @@ class NucleiSolver:
                   inputs=[q, w, self.field, view.nmat, self._h, float(self.cfg.alpha_max), tau], outputs=[rhs])
 
     def max_dt(self) -> float:
-        """dt <= max_volume_change R / (3 |dR/dt|) (from the last prepare) and dt <= coupling_cfl / omega_c (from
-        the last step): the bubbles respond to the pressure of the step they are in and the fluid to their volume
-        rate of the step before, a lag that drives the in-phase bubble-liquid oscillation unstable when the flow
-        step does not resolve it (observed at omega_c dt ~ 0.86, alpha = 1e-3, cases/nuclei_sound_speed.py)."""
-        r = float(self.rate.numpy()[0])
-        om = float(self.omega.numpy()[0])
-        dt = self.cfg.max_volume_change / (3.0 * r) if r > 0 else math.inf
-        return min(dt, self.cfg.coupling_cfl / om) if om > 0 else dt
+        """The flow step the two-way coupling allows (``limits`` keeps its two parts).  The bubbles respond to the
+        pressure of the step they are in, the fluid to their volume rate of the step before (held, or in 3D
+        extrapolated with its slope), a lag that drives the in-phase bubble-liquid oscillation unstable when the
+        flow step does not resolve it (observed at omega_c dt ~ 0.86, alpha = 1e-3, cases/nuclei_sound_speed.py).
+
+        step_limit 'grid' (default).  Linearised, bubble b obeys V_b'' = -omega_b^2 V_b - (4 pi R_b / rho) p and
+        the liquid p' = rho c^2 alpha' / (1 - alpha), alpha = sum_b V_b W_b: the explicit (lagged) part is the
+        liquid feedback, a matrix whose eigenvalues are bounded (Gershgorin, by columns) by
+        omega_g^2 = 4 pi c^2 max_x rho_R(x) / (1 - alpha), rho_R = sum_b R_b W_b the deposited radius density.  For
+        a uniform monodisperse cloud it is the issue-11 term 3 alpha c^2 / R^2; a bubble's own gas stiffness
+        omega_b (k p_g / rho R^2) is not in it, since the per-bubble adaptive sub-steps integrate it with the
+        pressure given (with omega_b dt >> 1 the lagged step is quasi-static and, for a given omega_g dt, more stable:
+        tools/nuclei_coupling_stability.py), and a collapsing bubble (R -> 0) adds R_b -> 0 to rho_R.  dt <= coupling_cfl / omega_g.
+        Second, the void change per step, max_x (|alpha'| dt + |alpha''| dt^2 / 2) <= max_void_change: the rate
+        held or extrapolated over the step makes the liquid's volume change err by up to that change (rho c^2
+        times it in pressure), and keeps the source factor theta dt of the explicit stages small.  A sub-grid
+        bubble's collapse changes alpha on the grid by ~(R / sigma)^3 and does not stop the flow.
+
+        step_limit 'bubble' (issue 11): dt <= max_volume_change R / (3 |R'|) (from the last prepare) and
+        dt <= coupling_cfl / omega_c, omega_c^2 = 3 (k p_g + alpha rho c^2) / (rho R^2) (from the last step),
+        maxima over every bubble."""
+        c = self.cfg
+        if c.step_limit == StepLimit.BUBBLE:
+            r = self._global_max(float(self.rate.numpy()[0]))
+            om = self._global_max(float(self.omega.numpy()[0]))
+            dv = c.max_volume_change / (3.0 * r) if r > 0 else math.inf
+        else:
+            self.grid_rates.zero_()
+            f = self.field
+            wp.launch(self.k.field_step_rates, dim=tuple(f.shape[1:]), device=self.device,
+                      inputs=[f, float(c.alpha_max)], outputs=[self.grid_rates])
+            a1, a2, kr = (self._global_max(float(v)) for v in self.grid_rates.numpy())
+            om = self.liquid.c * math.sqrt(kr)
+            # |alpha'| dt + |alpha''| dt^2 / 2 = C, the positive root (written without cancellation)
+            C = c.max_void_change
+            q = a1 + math.sqrt(a1 * a1 + 2.0 * a2 * C)
+            dv = 2.0 * C / q if q > 0 else math.inf
+        dc = c.coupling_cfl / om if om > 0 else math.inf
+        self.limits = (dv, dc)
+        return min(dv, dc)
+
+    def _global_max(self, x: float) -> float:
+        """x, or its maximum over the ranks where the solver holds one block of an MPI decomposition (``dec``, as
+        gpucav/nuclei/distributed.py's solver does): every rank must take the same step."""
+        dec = getattr(self, "dec", None)
+        return float(dec.allreduce(x, "max")) if dec is not None else x
 
     def take_counters(self) -> tuple[int, int]:
         """(sub-step cap hits, removals) since the last call."""

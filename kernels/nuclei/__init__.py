@@ -7,7 +7,8 @@ gpucav.kernels.fluid (3D only here); the deposited ``field[v, k, j, i]`` (float6
 interior cells) holds v = 0 void fraction alpha, 1 its rate d alpha/dt [1/s],
 2..4 the force density the bubbles put on the liquid [N/m^3], 5 d^2 alpha/dt^2 [1/s^2]
 (the rate's slope: the 3D sources extrapolate the rate over the flow step; the r-z
-kernels leave it 0).
+kernels leave it 0), 6 the radius density sum_b R_b W_b [1/m^2] (R_b as (3 V_b / 4 pi)^(1/3)
+of the deposited volume; the coupled step limit of NucleiSolver.max_dt).
 
 Kernel weights (the same for sampling and deposit): bubble b with centre x_b and
 width sigma_b = factor * max(dx_ref, R_b) covers the cells i_a in
@@ -27,7 +28,7 @@ import warp as wp
 
 from . import axisym, dynamics, projection
 
-NFIELD = 6  # rows of the deposited field: alpha, d alpha/dt, force density (3), d^2 alpha/dt^2
+NFIELD = 7  # rows of the deposited field: alpha, d alpha/dt, force density (3), d^2 alpha/dt^2, radius density
 
 
 @functools.lru_cache(maxsize=None)

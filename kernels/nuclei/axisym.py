@@ -21,7 +21,8 @@ prepare_nuclei_rz tabulates each bubble's normalised weights w0 / Z_r, w1 / Z_r 
 (2 S_max + 1 columns), so sampling and deposit read them instead of re-evaluating the exponentials and Bessel
 functions per cell.  I0e and I1e: the polynomial fits of Abramowitz & Stegun 9.8.1-9.8.4 (relative error < 2.2e-7; the weights are
 renormalised, so the deposit stays exact).  Layouts: ``w``/``q``/``rhs`` as gpucav.kernels.fluid for a 2D grid
-(v, 0, j + h, i + h); ``field[v, 0, j, i]`` (float64, interior) holds alpha, d alpha/dt, f_r, f_z (row 4 unused).
+(v, 0, j + h, i + h); ``field[v, 0, j, i]`` (float64, interior) holds alpha, d alpha/dt, f_r, f_z (rows 4, 5 unused), the radius
+density (row 6).
 """
 
 import warp as wp
@@ -101,6 +102,14 @@ def build(real, ns) -> None:
     @wp.func(module=M)
     def half_width(sig: f64, dx: f64, smax: int):
         return wp.min(int(wp.ceil(f64(3.0) * sig / dx)), smax)
+
+    @wp.func(module=M)
+    def deposited_radius(v: f64):
+        """(3 v / 4 pi)^(1/3) of a deposited volume (projection.deposited_radius)."""
+        r = f64(0.0)
+        if v > f64(0.0):
+            r = wp.pow(f64(0.238732414637843) * v, f64(1.0) / f64(3.0))
+        return r
 
     @wp.func(module=M)
     def radius_of(x: wp.vec3d):
@@ -302,8 +311,8 @@ def build(real, ns) -> None:
                           force: wp.array(dtype=wp.vec3d), lo: wp.vec3d, dx: wp.vec3d, n: wp.vec3i, smax: int,
                           reach: int, field: wp.array4d(dtype=f64)):
         """field at annular cell (j, i) = sum over the bubbles homed within +-reach cells, in (cell, sorted index)
-        order, of V W_ij, dV/dt W_ij, (F . e_r) W1_ij, F_z W_ij over the cell volume 2 pi r_i dr dz (fixed-order
-        gather, no atomics: bitwise repeatable)."""
+        order, of V W_ij, dV/dt W_ij, (F . e_r) W1_ij, F_z W_ij and (row 6) R W_ij over the cell volume
+        2 pi r_i dr dz (fixed-order gather, no atomics: bitwise repeatable)."""
         j, i = wp.tid()
         rc = lo[0] + (f64(i) + f64(0.5)) * dx[0]
         cvol = f64(2.0) * f64(3.141592653589793) * rc * dx[0] * dx[1]
@@ -311,6 +320,7 @@ def build(real, ns) -> None:
         ar = f64(0.0)
         fr = f64(0.0)
         fz = f64(0.0)
+        rr = f64(0.0)
         for jj in range(wp.max(j - reach, 0), wp.min(j + reach, n[1] - 1) + 1):
             for ii in range(wp.max(i - reach, 0), wp.min(i + reach, n[0] - 1) + 1):
                 cell = jj * n[0] + ii
@@ -327,6 +337,7 @@ def build(real, ns) -> None:
                         ezs = table_share(wz, b, j, hb[1], sz, n[1], 1, 1) / cvol
                         a += g0 * ez * vol[b]
                         ar += g0 * ez * vrate[b]
+                        rr += g0 * ez * deposited_radius(vol[b])
                         x = pos[b]
                         rb = radius_of(x)
                         f = force[b]
@@ -342,6 +353,7 @@ def build(real, ns) -> None:
         field[2, 0, j, i] = fr
         field[3, 0, j, i] = fz
         field[4, 0, j, i] = f64(0.0)
+        field[6, 0, j, i] = rr
 
     @wp.kernel(module=M, enable_backward=False)
     def add_mixture_sources_rz(q: wp.array4d(dtype=real), w: wp.array4d(dtype=real), field: wp.array4d(dtype=f64),

@@ -13,7 +13,7 @@ in where the numbers sit:
   already sorted by (home cell, ident) with ``start``/``end`` per cell of the block grown by the reach:
   the one-rank order, since one rank's slots are its idents.
 
-Helper functions (fold, gauss, half_width, axis_share) are projection.py's own.
+Helper functions (fold, gauss, half_width, axis_share, deposited_radius) are projection.py's own.
 """
 from __future__ import annotations
 
@@ -34,6 +34,7 @@ def block_kernels_for(real) -> SimpleNamespace:
     M = ns.module
     fold, fold_sign, gauss, half_width, axis_share = (base.fold, base.fold_sign, base.gauss, base.half_width,
                                                       base.axis_share)
+    deposited_radius = base.deposited_radius
 
     @wp.func(module=M)
     def wv(wide: wp.array4d(dtype=f64), v: int, i: int, j: int, k: int, off: wp.vec3i):
@@ -114,6 +115,7 @@ def block_kernels_for(real) -> SimpleNamespace:
         a = f64(0.0)
         ar = f64(0.0)
         aa = f64(0.0)
+        rr = f64(0.0)
         fo = wp.vec3d(f64(0.0), f64(0.0), f64(0.0))
         for kk in range(wp.max(gk - reach, 0), wp.min(gk + reach, n[2] - 1) + 1):
             for jj in range(wp.max(gj - reach, 0), wp.min(gj + reach, n[1] - 1) + 1):
@@ -133,12 +135,14 @@ def block_kernels_for(real) -> SimpleNamespace:
                             ar += e * vrate[b]
                             aa += e * vacc[b]
                             fo = fo + e * force[b]
+                            rr += e * deposited_radius(vol[b])
         field[0, k, j, i] = a
         field[1, k, j, i] = ar
         field[2, k, j, i] = fo[0]
         field[3, k, j, i] = fo[1]
         field[4, k, j, i] = fo[2]
         field[5, k, j, i] = aa
+        field[6, k, j, i] = rr
 
     ns.sample_fluid_block, ns.deposit_gather_block = sample_fluid_block, deposit_gather_block
     return ns

@@ -35,6 +35,27 @@ def build(real, ns) -> None:
     def half_width(sig: f64, dx: f64, smax: int):
         return wp.min(int(wp.ceil(f64(3.0) * sig / dx)), smax)
 
+    @wp.func(module=M)
+    def deposited_radius(v: f64):
+        """(3 v / 4 pi)^(1/3): the radius of a deposited volume v = share V (share^(1/3) R for a nucleus on
+        symmetry planes, which overstates its radius density there by share^(-2/3) <= 4: on the safe side of the
+        step limit); from the volume so that every gather (also the MPI block one) needs no extra input."""
+        r = f64(0.0)
+        if v > f64(0.0):
+            r = wp.pow(f64(0.238732414637843) * v, f64(1.0) / f64(3.0))
+        return r
+
+    @wp.kernel(module=M, enable_backward=False)
+    def field_step_rates(field: wp.array4d(dtype=f64), alpha_max: f64, out: wp.array(dtype=f64)):
+        """Order-free float maxima over the interior cells (3D or r-z layout) for NucleiSolver.max_dt:
+        out[0] = max |d alpha/dt|, out[1] = max |d^2 alpha/dt^2|, out[2] = max 4 pi rho_R / (1 - alpha), rho_R
+        the radius density (row 6), alpha clipped at alpha_max as in the sources (out preset to 0)."""
+        k, j, i = wp.tid()
+        wp.atomic_max(out, 0, wp.abs(field[1, k, j, i]))
+        wp.atomic_max(out, 1, wp.abs(field[5, k, j, i]))
+        al = wp.min(wp.max(field[0, k, j, i], f64(0.0)), alpha_max)
+        wp.atomic_max(out, 2, f64(4.0) * f64(3.141592653589793) * field[6, k, j, i] / (f64(1.0) - al))
+
     @wp.kernel(module=M, enable_backward=False)
     def prepare_nuclei(pos: wp.array(dtype=wp.vec3d), R: wp.array(dtype=f64), Rd: wp.array(dtype=f64),
                        active: wp.array(dtype=wp.int32), lo: wp.vec3d, dx: wp.vec3d, n: wp.vec3i,
@@ -169,13 +190,14 @@ def build(real, ns) -> None:
                        vacc: wp.array(dtype=f64), lo: wp.vec3d, dx: wp.vec3d, n: wp.vec3i, smax: int, reach: int,
                        field: wp.array4d(dtype=f64)):
         """field at cell c = sum over the bubbles homed within +-reach cells of c, in (cell, sorted index)
-        order, of (V, dV/dt, F) times the bubble's folded weight at c, over the cell volume.  A fixed-order
-        gather: no atomics, the result does not depend on thread scheduling."""
+        order, of (V, dV/dt, F, d^2V/dt^2, R) times the bubble's folded weight at c, over the cell volume.  A
+        fixed-order gather: no atomics, the result does not depend on thread scheduling."""
         k, j, i = wp.tid()
         cvol = dx[0] * dx[1] * dx[2]
         a = f64(0.0)
         ar = f64(0.0)
         aa = f64(0.0)
+        rr = f64(0.0)
         fo = wp.vec3d(f64(0.0), f64(0.0), f64(0.0))
         for kk in range(wp.max(k - reach, 0), wp.min(k + reach, n[2] - 1) + 1):
             for jj in range(wp.max(j - reach, 0), wp.min(j + reach, n[1] - 1) + 1):
@@ -196,12 +218,14 @@ def build(real, ns) -> None:
                             ar += e * vrate[b]
                             aa += e * vacc[b]
                             fo = fo + e * force[b]
+                            rr += e * deposited_radius(vol[b])
         field[0, k, j, i] = a
         field[1, k, j, i] = ar
         field[2, k, j, i] = fo[0]
         field[3, k, j, i] = fo[1]
         field[4, k, j, i] = fo[2]
         field[5, k, j, i] = aa
+        field[6, k, j, i] = rr
 
     @wp.kernel(module=M, enable_backward=False)
     def add_mixture_sources(q: wp.array4d(dtype=real), w: wp.array4d(dtype=real), field: wp.array4d(dtype=f64),
