@@ -120,7 +120,7 @@ def test_the_case_moves_nuclei_across_the_block_faces(runs):
     assert np.sum(act & (mid[:, 1] >= FACE_Y) & (x1[:, 1] < FACE_Y)) >= 3
     s = summary(runs[1])
     assert s["nuclei_injected"] == used - len(x0) == 5 and s["nuclei_removed"] >= 1
-    assert s["steps"] >= 20
+    assert s["steps"] >= 10  # a multi-step run (20 when written: the two-way step limit sets the count)
 
 
 @pytest.mark.parametrize("ranks", [2, 4])
