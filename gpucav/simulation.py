@@ -136,16 +136,25 @@ class Simulation:
             self._fire_events(tol)
 
     def _advance_fluid_on_device(self, live: list[Any], t_end: float, tol: float) -> bool:
-        """When the fluid alone advances and keeps dt on the device (fluid.clock, FluidModule.clock_ready): up
-        to fluid.graph_steps steps with the same dt and stop rule as this loop's, one host sync; False: step here."""
+        """When the fluid keeps dt on the device (fluid.clock, FluidModule.clock_ready) and every other live
+        module only replays dt (``replays_fluid_dt``: the spherical-bubble ODE): up to fluid.graph_steps steps
+        with the same dt and stop rule as this loop's, one host sync, then the others step through the same
+        (t, dt) sequence; False: step here."""
         f = self.fluid
-        if f is None or live != [f] or not f.clock_ready():
+        others = [m for m in live if m is not f]
+        if f is None or f not in live or not f.clock_ready() or \
+                not all(getattr(m, "replays_fluid_dt", False) for m in others):
             return False
         tc = self.case.time
         n, bad_dt = f.advance_clocked(self.t, t_end, self.events.next_time(), tc.dt_max, tol,
                                       tc.max_steps - self.step_count)
         if n:
-            self.t = f.state.t  # the host loop's t += dt, in the same float64 order
+            t = self.t
+            for dt in f.solver.last_dts:  # the host loop's t += dt, in the same float64 order
+                for m in others:
+                    m.step(t, dt)
+                t += dt
+            self.t = t
             self.step_count += n
             if self.on_progress is not None:
                 self.on_progress(self.t)

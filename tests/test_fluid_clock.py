@@ -3,7 +3,9 @@
 The device path repeats the host loop's arithmetic (float64 t, CFL / rate, Python's min order), so every
 comparison here is exact (bitwise): a dt that moved by one ulp would change the states.
 """
+import json
 from dataclasses import replace
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -12,6 +14,7 @@ from test_fluid_conservation import PERIODIC, _bubble_2d
 from test_fluid_helpers import AIR, WATER_TILLOTSON
 from gpucav import cases
 from gpucav.device import select
+from gpucav.driving import DriveKind, DrivingPressure
 from gpucav.fluid.options import (AxisConfig, Boundary, BoundaryConfig, FluidConfig, Geometry, InitialConfig,
                                   Layer, RegionState)
 from gpucav.fluid.solver import FluidSolver
@@ -114,13 +117,15 @@ def test_bad_dt_is_flagged_and_idles():
     assert n == 0 and c[STEPS] == 0 and c[BAD] == 1.0 and bad == np.inf
 
 
-@pytest.mark.parametrize("name", ["sod", "shock_tube_water_air"])
+@pytest.mark.parametrize("name", ["sod", "shock_tube_water_air", "rayleigh_collapse_compressible",
+                                  "fig08_submerged_jet"])
 def test_simulation_device_clock_matches_host_clock(name):
     """The whole loop (gpucav.simulation) on the golden's set-up with fluid.clock = host and device (runs of 4
-    steps): same step count, samples, summary and final state, exactly."""
-    import json
-    from pathlib import Path
-
+    steps): same step count, samples, summary and final state, exactly.  The r-z Rayleigh collapse has the
+    far-field radiation condition (its memory integrated on the device clock) and the spherical-bubble ODE
+    beside the fluid (stepped through the replayed dt sequence after each run); the r-z jet has a nozzle side
+    inside its start-up ramp (face speed from the clock's t), the far-field radiation condition, and the
+    wall-pressure and wall-shear maps accumulated with the clock's dt."""
     g = json.loads((Path(__file__).parent / "golden" / f"{name}.json").read_text())
     out = []
     for clock in ("host", "device"):
@@ -129,18 +134,28 @@ def test_simulation_device_clock_matches_host_clock(name):
         sim.advance()
         out.append((sim, sim.fluid.clock_ready()))
     (a, ra), (b, rb) = out
-    assert not ra and rb
+    assert not ra and rb and not a.fluid.solver.last_dts and len(b.fluid.solver.last_dts) > 0
     assert a.step_count == b.step_count > 4 and a.t == b.t
     assert np.array_equal(a.fluid.state.q.numpy(), b.fluid.state.q.numpy())
     sa, sb = a.series_arrays(), b.series_arrays()
     assert sa.keys() == sb.keys() and all(np.array_equal(sa[k], sb[k], equal_nan=True) for k in sa)
-    assert a.summary() == b.summary()
+    ua, ub = a.summary(), b.summary()
+    assert ua.keys() == ub.keys()
+    assert all(ua[k][1] == ub[k][1] and np.array_equal(ua[k][0], ub[k][0], equal_nan=True) for k in ua)
+    for name_maps in ("wall", "shear"):
+        ma, mb = getattr(a.fluid, name_maps), getattr(b.fluid, name_maps)
+        if ma is not None:
+            assert all(np.array_equal(v, mb.maps()[k], equal_nan=True) for k, v in ma.maps().items())
+    if a.fluid.shear is not None:
+        assert a.fluid.shear.elapsed == b.fluid.shear.elapsed > 0
+    if a.fluid.solver.boundaries.ff_memory:
+        bm, am = b.fluid.solver.boundaries, a.fluid.solver.boundaries
+        assert bm.memory_time == am.memory_time
+        assert all(np.array_equal(am.ff_memory[k].numpy(), bm.ff_memory[k].numpy()) for k in am.ff_memory)
 
 
 def test_blockers_keep_the_host_clock():
     """Time-dependent sides keep dt on the host: a far field driven by a step in p_inf(t)."""
-    from gpucav.driving import DriveKind, DrivingPressure
-
     cfg = FluidConfig(geometry=Geometry.ONE_D, axes=(AxisConfig(0, 1e-3, 8),), materials=(WATER_TILLOTSON, AIR),
                       boundaries=BoundaryConfig(x_lo=Boundary.WALL, x_hi=Boundary.FAR_FIELD))
     sv = FluidSolver(cfg, driving=DrivingPressure(kind=DriveKind.STEP, p0=1e5, p1=2e5, t0=1e-7))
@@ -150,3 +165,47 @@ def test_blockers_keep_the_host_clock():
         st = sv.initial_state()
         sv.advance_on_clock(st, sv.new_state(), t=0.0, t_end=1.0, t_event=1.0, dt_max=np.inf, tol=0.0, cfl=0.5,
                             max_steps=1, graph_steps=1)
+
+
+def _cuda_runs(k, graph, path, clock=True, steps=24, precision="float64", device="cuda"):
+    sv = FluidSolver(_bubble_2d(PERIODIC, n=64), precision=precision, device=device)
+    sv.set_path(path)
+    st = sv.initial_state()
+    t_event = 20.5 * sv.max_dt(0.5)
+    if not clock:
+        st, ts = _host_steps(sv, st, steps, 0.5, 2e-6, t_event)
+        return st.q.numpy(), st.t, len(ts)
+    spare, done = sv.new_state(), 0
+    while done < steps:
+        st, spare, n, bad = sv.advance_on_clock(st, spare, t=st.t, t_end=2e-6, t_event=t_event, dt_max=np.inf,
+                                                tol=TOL, cfl=0.5, max_steps=steps - done, graph_steps=k, graph=graph)
+        assert bad is None
+        if n == 0:
+            break
+        done += n
+    return st.q.numpy(), st.t, done
+
+
+@pytest.mark.gpu
+@pytest.mark.parametrize("path", ["split", "split_lean", "split_x", "pencil", "fused"])
+def test_cuda_graph_of_k_steps_equals_the_host_loop(path):
+    """On CUDA (64^2, two materials, an output time after 20 steps, runs of K = 8 with idle steps at the end):
+    the host loop, the device clock without a graph and the CUDA graph of 8 steps end at the same t and state,
+    bit for bit (same kernels, same dt values; the dt reduction is a max, exact in any order)."""
+    host = _cuda_runs(8, False, path, clock=False)
+    loop = _cuda_runs(8, False, path)
+    graph = _cuda_runs(8, True, path)
+    assert host[2] == loop[2] == graph[2] == 21 and host[1] == loop[1] == graph[1]
+    assert np.array_equal(host[0], loop[0]) and np.array_equal(host[0], graph[0])
+
+
+@pytest.mark.gpu
+@pytest.mark.parametrize("path", ["split_lean", "split_x", "pencil"])
+def test_cuda_one_buffer_paths_match_split(path):
+    """On CUDA the one-buffer split paths give the split path's state (float64, 24 steps) to 1e-12 relative:
+    same face fluxes and the same summation order, only the kernels around them differ (on the CPU the match is
+    bitwise; a wrong term or a race would show at 1e-3 and above)."""
+    ref = _cuda_runs(8, True, "split")[0]
+    got = _cuda_runs(8, True, path)[0]
+    scale = np.abs(ref).reshape(ref.shape[0], -1).max(axis=1)[:, None, None, None] + 1e-300
+    assert np.max(np.abs(got - ref) / scale) <= 1e-12

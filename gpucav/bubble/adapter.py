@@ -14,6 +14,9 @@ class SphericalBubbleModule:
     """Adapter for Simulation (see gpucav/simulation.py)."""
 
     name = "bubble"
+    #: max_dt is always inf and step() reads no other module: the loop may hand it the fluid's dt sequence
+    #: after a run of device-clock fluid steps (gpucav.simulation, fluid.clock = device), same calls, same order
+    replays_fluid_dt = True
     units = {"R": "m", "Rdot": "m/s", "p_inf": "Pa", "p_gas": "Pa", "p_wall": "Pa"}
 
     def __init__(self, case):

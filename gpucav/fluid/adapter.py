@@ -113,9 +113,18 @@ class FluidModule:
     def clock_ready(self) -> bool:
         """True when the next steps may run on the device clock (gpucav.simulation uses advance_clocked for
         stretches where only the fluid advances): fluid.clock 'device', no per-step host work in this module
-        (wall / shear maps, event statistics) and nothing in the solver that needs the host's dt."""
-        return (self.cfg.clock == Clock.DEVICE and self.wall is None and self.shear is None and self.events is None
+        (event statistics, the 'wall_collapse' history, the hand-off's axis history) and nothing in the solver
+        that needs the host's dt; wall-pressure and wall-shear maps accumulate on the device clock)."""
+        walls_ok = self.wall is None or not (self._track_wall_max or self.handoff_report is not None)
+        return (self.cfg.clock == Clock.DEVICE and walls_ok and self.events is None
                 and self.solver.clock_blocker() is None)
+
+    def _maps_on_clock(self) -> None:
+        """The wall-pressure and wall-shear maps after a device-clock step (inside its CUDA graph)."""
+        if self.wall is not None:
+            self.wall.accumulate(0.0, clock=True)
+        if self.shear is not None:
+            self.shear.accumulate(0.0, clock=True)
 
     def advance_clocked(self, t: float, t_end: float, t_event: float, dt_max: float, tol: float,
                         max_steps: int) -> tuple[int, float | None]:
@@ -125,8 +134,12 @@ class FluidModule:
         self.state.t = t
         self.state, self.spare, n, bad_dt = self.solver.advance_on_clock(
             self.state, self.spare, t=t, t_end=t_end, t_event=t_event, dt_max=dt_max, tol=tol,
-            cfl=self.case.time.cfl, max_steps=max_steps, graph_steps=self.cfg.graph_steps)
+            cfl=self.case.time.cfl, max_steps=max_steps, graph_steps=self.cfg.graph_steps,
+            after_step=self._maps_on_clock if (self.wall or self.shear) else None,
+            after_key=(id(self.wall), id(self.shear)))
         self._prim = None
+        if self.shear is not None:
+            self.shear.add_elapsed(self.solver.last_dts)
         if n:
             bad = self.solver.find_bad_cell(self.state.q)
             if bad is not None:

@@ -169,10 +169,6 @@ class Boundaries:
     def time_dependent(self) -> str | None:
         """Why the ghost fills depend on the time (None: they do not): then a step needs its stage times on the
         host and the device clock (FluidSolver.advance_on_clock) is not used."""
-        if self.ff_memory:
-            return "the far-field radiation condition (boundaries.far_field_origin) integrates its memory in time"
-        if self.nozzle_sides:
-            return "a nozzle side (ramp and disturbances follow t)"
         kind = getattr(self.driving, "kind", None)
         if kind is not None and kind.value != "constant" and any(k == Boundary.FAR_FIELD for *_x, k, _c in self.sides):
             return f"a far-field side with a '{kind.value}' driving pressure p_inf(t)"
@@ -183,8 +179,12 @@ class Boundaries:
         nk, nj, ni = self.solver.grid.interior_shape
         return {0: (nk, nj), 1: (nk, ni), 2: (nj, ni)}[axis]
 
-    def fill(self, w, t: float) -> None:
+    def fill(self, w, t: float, clock: bool = False, stage_c: float = 0.0) -> None:
         """Fill every ghost layer of the primitive array ``w`` for time t.
+
+        ``clock`` (FluidSolver.step_on_clock): the stage time is the device clock's t + stage_c dt, and the
+        radiation memory's step and rate storage follow it on the device (kernels/fluid/clock.py); every other
+        side is time-independent then (time_dependent() is None).
 
         The far-field memory V (radiation condition) is advanced here, by forward Euler over the
         step from the latest time seen to t, with the rate taken from the state filled at that
@@ -205,9 +205,12 @@ class Boundaries:
                               inputs=[sv.mat, sv.nmat, g.dim, ax, s, g.halo, g.cells[ax], *g.halos, pinf,
                                       sv.real(dt_mem), 1 if store else 0, sv.real(self.geom), *self.origin,
                                       *sv.faces, *sv.centers, w, 0 if off is None else 1,
-                                      self._unused if off is None else off],
+                                      self._unused if off is None else off, sv.clock, 1 if clock else 0,
+                                      float(stage_c)],
                               outputs=[self.ff_memory[name], self.ff_rate[name]])
-            if store:
+            if clock:  # the memory time lives in the clock (MEM_T) during a device-clock run
+                wp.launch(k.clock_memory_time, dim=1, device=sv.device, inputs=[sv.clock, float(stage_c)])
+            elif store:
                 self.memory_time = t
         geom = sv.real(self.geom)
         for ax, s, name, _kind, code in self.sides:
@@ -220,9 +223,10 @@ class Boundaries:
                     sv.real(float(self.inflow_speed) * math.sin(0.5 * math.pi * max(t, 0.0) / ramp) ** 2)
                 wp.launch(kj.fill_nozzle_halo, dim=tuple(dims), device=sv.device,
                           inputs=[sv.nmat, g.dim, ax, s, g.halo, g.cells[ax], *g.halos, self.inflow,
-                                  speed, self.profile, self.radius, self.nozzle_theta, *self.nozzle_center,
-                                  self.nozzle_strain, sv.real(t), *self.nozzle_long, self.nozzle_az,
-                                  self.nozzle_nmodes, self.nozzle_modes, *sv.centers],
+                                  self.inflow_speed if clock else speed, self.profile, self.radius,
+                                  self.nozzle_theta, *self.nozzle_center, self.nozzle_strain, sv.real(t),
+                                  *self.nozzle_long, self.nozzle_az, self.nozzle_nmodes, self.nozzle_modes,
+                                  *sv.centers, sv.clock, 1 if clock else 0, float(stage_c), float(ramp)],
                           outputs=[w])
                 continue
             off = self.p_offset.get(name)

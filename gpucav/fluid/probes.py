@@ -32,17 +32,20 @@ class WallMaps:
         others = [a for a in range(g.dim) if a != self.axis]
         self.coords = tuple(g.centers(a) for a in others)
 
-    def accumulate(self, dt: float) -> None:
+    def accumulate(self, dt: float, clock: bool = False) -> None:
+        """Update the maps after a step of dt (``clock``: the device clock's dt, nothing on an idle step)."""
         sv = self.solver
+        cl = [sv.clock, 1 if clock else 0]
         if self.mode == WallPressure.FACE:
             wp.launch(sv.ks.accumulate_wall_face_loads, dim=self.p.shape, device=sv.device,
                       inputs=[sv.w, sv.mat, sv.slope_weights[self.axis], self.axis, self.face, *sv.grid.halos,
                               sv.limiter, sv.riemann, sv.low_mach, sv.real(sv.thinc_beta), sv.real(dt),
-                              sv.real(self.p_ref)],
+                              sv.real(self.p_ref), *cl],
                       outputs=[self.p, self.peak, self.impulse])
             return
         wp.launch(sv.k.accumulate_wall_loads, dim=self.p.shape, device=sv.device,
-                  inputs=[sv.w, sv.nmat, sv.dim, self.axis, self.cell, *sv.grid.halos, sv.real(dt), sv.real(self.p_ref)],
+                  inputs=[sv.w, sv.nmat, sv.dim, self.axis, self.cell, *sv.grid.halos, sv.real(dt), sv.real(self.p_ref),
+                          *cl],
                   outputs=[self.p, self.peak, self.impulse])
 
     def _squeeze(self, a: np.ndarray) -> np.ndarray:
@@ -89,13 +92,21 @@ class WallShearMaps:
         self.coords = tuple(g.centers(a) for a in range(g.dim) if a != self.axis)
         self.kj = jet_kernels_for(real)
 
-    def accumulate(self, dt: float) -> None:
+    def accumulate(self, dt: float, clock: bool = False) -> None:
+        """Update the maps after a step of dt (``clock``: the device clock's dt, nothing on an idle step; the
+        elapsed time then follows from the run's dt sequence, add_elapsed)."""
         sv, g = self.solver, self.solver.grid
         wp.launch(self.kj.accumulate_wall_shear, dim=self.abs.shape, device=sv.device,
                   inputs=[sv.w, sv.visc, sv.nmat, sv.dim, self.axis, self.hi, g.halo, g.cells[self.axis], *g.halos,
-                          *sv.centers, *sv.faces, sv.real(dt)],
+                          *sv.centers, *sv.faces, sv.real(dt), sv.clock, 1 if clock else 0],
                   outputs=[self.tau[0], self.tau[1], self.abs, self.peak, self.sumsq])
-        self.elapsed += dt
+        if not clock:
+            self.elapsed += dt
+
+    def add_elapsed(self, dts) -> None:
+        """elapsed += each dt of a device-clock run, in order (as accumulate would have)."""
+        for dt in dts:
+            self.elapsed += dt
 
     def _squeeze(self, a: np.ndarray) -> np.ndarray:
         return a[0] if len(self.coords) == 1 else a

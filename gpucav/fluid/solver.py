@@ -8,6 +8,17 @@ non-conservative and axisymmetric terms, forms the stage, relaxes every cell to 
 the CPU, no viscosity or source): primitives -> ghost cells -> one launch doing all of it with each
 face evaluated by both neighbours.  All choices (Riemann solver, limiter, scheme) are resolved to
 integers once, here; the hot kernels are compiled per (material count, dimension).
+
+Every stage writes into state_out (in place from the second stage on: a stage kernel reads only its own
+cell of the previous stage, the stencil comes from the primitives), so no stage arrays are kept.  Split
+variants (``set_path``, all bitwise equal): 'split' (one face-flux array per axis), 'split_lean' (one array
+shared by the axes plus a summed right-hand side), 'split_x' (x-face fluxes only, the other axes evaluated in
+the update) and 'pencil' (split_x with the last axis swept in segments, its faces evaluated once);
+gpucav/fluid/memory.py lists the arrays of each.
+
+Device clock (kernels/fluid/clock.py): ``advance_on_clock`` runs K steps with eq. 22 dt, its clip to the
+stop times and t on the device, one host read per K steps (one CUDA graph on CUDA); the host arithmetic is
+repeated there, so the dt sequence and states are the host loop's bit for bit.
 """
 from __future__ import annotations
 
@@ -21,7 +32,7 @@ from ..grid import Grid
 from .. import parallel
 from ..parallel import Decomposition, HaloExchange
 from ..kernels.fluid import kernels_for, stage_kernels_for
-from ..kernels.fluid.clock import BAD, BAD_DT, CFL, CLOCK_SIZE, DT, DT_MAX, STEPS, T, T_END, T_EVENT, TOL, VISC
+from ..kernels.fluid.clock import BAD, BAD_DT, CFL, CLOCK_SIZE, DT, DT_MAX, MEM_T, STEPS, T, T_END, T_EVENT, TOL, VISC
 from ..materials import MieGruneisen, material_table
 from .boundaries import Boundaries
 from .initial import initial_conserved, inflow_primitives
@@ -33,6 +44,8 @@ log = logging.getLogger(__name__)
 LIMITER_CODES = {Limiter.FIRST_ORDER: 0, Limiter.MINMOD: 1, Limiter.VAN_LEER: 2, Limiter.MC: 3}
 RIEMANN_CODES = {Riemann.HLLC: 0, Riemann.HLL: 1, Riemann.RUSANOV: 2}
 # SSP-RK (Gottlieb & Shu 1998) as stages q_s = a q0 + b (q_{s-1} + dt L(q_{s-1})), with the stage time offsets
+#: stage paths (FluidSolver.set_path; gpucav bench fluid times each)
+PATHS = ("fused", "split", "split_lean", "split_x", "pencil")
 RK_TABLES = {TimeScheme.SSP_RK2: ((0.0, 1.0, 0.0), (0.5, 0.5, 1.0)),
              TimeScheme.SSP_RK3: ((0.0, 1.0, 0.0), (0.75, 0.25, 1.0), (1.0 / 3.0, 2.0 / 3.0, 0.5))}
 
@@ -86,12 +99,16 @@ class FluidSolver:
         self.w = wp.zeros((self.nprim,) + shp, dtype=real, device=dev)
         self._rhs = None  # extra right-hand side (viscosity, sources), allocated on first use
         self._fluxes = None  # face fluxes per axis for the split path, allocated on first use
-        self.stages = [wp.zeros((self.nvar,) + shp, dtype=real, device=dev) for _ in range(2)]
+        self._acc = None  # lean split path: the summed divergence of all axes but the last, allocated on first use
+        # (no stage arrays: every SSP-RK stage is written into state_out, in place from the second stage on; the
+        # stage kernels read only their own cell of the previous stage, the stencil comes from self.w)
         self.counters = wp.zeros(len(self.k.COUNTERS), dtype=wp.int32, device=dev)
         self._rate = wp.zeros(1, dtype=real, device=dev)
         self._nu_rate = wp.zeros(1, dtype=real, device=dev)
         #: the device clock (kernels/fluid/clock.py): t, dt, stop times, CFL, steps taken, blow-up flag (float64)
         self.clock = wp.zeros(CLOCK_SIZE, dtype=wp.float64, device=dev)
+        self.dt_history = wp.zeros(16, dtype=wp.float64, device=dev)  # the dt of every step of one device-clock run
+        self.last_dts: list[float] = []  # the dt of each step of the latest advance_on_clock
         self._graphs: dict = {}  # CUDA graphs of K device-clock steps, by (input array, spare array, K)
         self._bad = wp.zeros(3, dtype=wp.int32, device=dev)
         self.limiter = LIMITER_CODES[cfg.limiter]
@@ -115,6 +132,13 @@ class FluidSolver:
         # split on CUDA, where the fused kernel's per-cell recomputation of the face fluxes made a
         # 256^3 two-material step ~2x slower (gpucav bench fluid on an H200 and an H100, 2026-12-14).
         self.use_fused = not wp.get_device(dev).is_cuda
+        #: which split path (bench fluid times them): 'split' (one face-flux array per axis), 'split_lean' (one
+        #: face-flux array shared by the axes plus the summed right-hand side: NV + 1 + NV values per cell instead
+        #: of D (NV + 1)) or 'split_x' (stored x-face fluxes only, the other axes evaluated in the update by both
+        #: neighbours: NV + 1 values) or 'pencil' (split_x with the last axis swept by one thread per segment of
+        #: pencil_segment cells: its faces evaluated once); all four give the same result bit for bit
+        self.split_variant = "split"
+        self.pencil_segment = 16
 
     @property
     def fused(self) -> bool:
@@ -127,12 +151,44 @@ class FluidSolver:
         return self._rhs
 
     @property
+    def path(self) -> str:
+        """The stage path steps take now (one of PATHS)."""
+        return "fused" if self.fused else (self.split_variant if self.dim > 1 else "split")
+
+    @property
+    def lean(self) -> bool:
+        return self.split_variant == "split_lean"
+
+    @lean.setter
+    def lean(self, on: bool) -> None:
+        self.split_variant = "split_lean" if on else "split"
+
+    def set_path(self, path: str) -> None:
+        """Choose the stage path (PATHS; fused: only without viscosity or a source hook, a split variant
+        otherwise)."""
+        if path not in PATHS:
+            raise ValueError(f"fluid: stage path must be one of {', '.join(PATHS)}, got {path!r}")
+        self.use_fused = path == "fused"
+        self.split_variant = "split" if path == "fused" else path
+
+    @property
     def fluxes(self):
-        """Face fluxes (nvar + 1 entries: fluxes and the face velocity) of every axis, split path."""
-        if self._fluxes is None:
+        """Face fluxes (nvar + 1 entries: fluxes and the face velocity) of every axis, split path (the lean path:
+        one buffer, shared by the axes)."""
+        n = self.dim if self.split_variant == "split" else 1
+        if self._fluxes is None or len(self._fluxes) < n:
             self._fluxes = [wp.zeros((self.nvar + 1,) + self.grid.array_shape, dtype=self.real, device=self.device)
-                            for _ in range(self.dim)]
+                            for _ in range(n)]
+        elif len(self._fluxes) > n:
+            self._fluxes = self._fluxes[:n]
         return self._fluxes
+
+    @property
+    def acc(self):
+        """Lean split path: the right-hand side summed over all axes but the last."""
+        if self._acc is None:
+            self._acc = wp.zeros((self.nvar,) + self.grid.array_shape, dtype=self.real, device=self.device)
+        return self._acc
 
     # ---------------------------------------------------------------- setup
     def new_state(self) -> FluidState:
@@ -159,12 +215,13 @@ class FluidSolver:
                           self.real(self.relax_tolerance), self.real(np.finfo(self.np_real).eps), *g.halos],
                   outputs=[q, self.counters])
 
-    def update_primitives(self, q, t: float, clock: bool = False) -> None:
-        """self.w = primitives of q, ghost cells filled for time t (clock: not on an idle device-clock step)."""
+    def update_primitives(self, q, t: float, clock: bool = False, stage_c: float = 0.0) -> None:
+        """self.w = primitives of q, ghost cells filled for time t (clock: not on an idle device-clock step, and
+        the ghost fill at the clock's t + stage_c dt)."""
         g = self.grid
         wp.launch(self.ks.compute_primitives, dim=g.interior_shape, device=self.device,
                   inputs=[q, self.mat, *g.halos, self.clock, 1 if clock else 0], outputs=[self.w])
-        self.boundaries.fill(self.w, t)
+        self.boundaries.fill(self.w, t, clock, stage_c)
 
     def _extra_rhs(self, q, t: float) -> bool:
         """self.rhs = viscous stresses + external sources of q (primitives in self.w); False when there are none."""
@@ -184,20 +241,29 @@ class FluidSolver:
 
     def face_fluxes(self) -> list:
         """self.fluxes[axis] = face fluxes and face velocities of the primitives in self.w (ghosts filled)."""
-        g, ks, dev, real = self.grid, self.ks, self.device, self.real
-        fl = self.fluxes
+        fl = self.fluxes if self.split_variant == "split" else [wp.zeros_like(self.fluxes[0]) for _ in range(self.dim)]
         for ax in range(self.dim):
-            dims = list(g.interior_shape)
-            dims[2 - ax] += 1
-            wp.launch(ks.compute_face_flux, dim=tuple(dims), device=dev,
-                      inputs=[self.w, self.mat, self.slope_weights[ax], ax, *g.halos, self.limiter, self.riemann,
-                              self.low_mach, real(self.thinc_beta)],
-                      outputs=[fl[ax]])
+            self._axis_fluxes(ax, fl[ax])
         return fl
+
+    def _axis_fluxes(self, ax: int, out) -> None:
+        g, real = self.grid, self.real
+        dims = list(g.interior_shape)
+        dims[2 - ax] += 1
+        wp.launch(self.ks.compute_face_flux, dim=tuple(dims), device=self.device,
+                  inputs=[self.w, self.mat, self.slope_weights[ax], ax, *g.halos, self.limiter, self.riemann,
+                          self.low_mach, real(self.thinc_beta)],
+                  outputs=[out])
 
     def _split_stage(self, q0, q1, out, t: float, a: float, b: float, dt: float, clock: bool = False) -> None:
         """out = stage of q1 (primitives of q1 in self.w, ghosts filled); self.w <- primitives of out (interior)."""
         g, ks, dev, real = self.grid, self.ks, self.device, self.real
+        if self.dim > 1 and self.split_variant == "split_lean":
+            self._lean_stage(q0, q1, out, t, a, b, dt, clock)
+            return
+        if self.dim > 1 and self.split_variant in ("split_x", "pencil"):
+            self._xflux_stage(q0, q1, out, t, a, b, dt, clock)
+            return
         fl = self.face_fluxes()
         extra = self._extra_rhs(q1, t)
         fx, fy, fz = (fl + [fl[0]] * 3)[:3]
@@ -206,6 +272,55 @@ class FluidSolver:
                           *self.faces, self.axisymmetric, *g.halos, real(a), real(b), real(dt),
                           real(self.cfg.alpha_min), self.cfg.relax_iterations, real(self.relax_tolerance),
                           real(np.finfo(self.np_real).eps), self.clock, 1 if clock else 0],
+                  outputs=[out, self.counters])
+
+    def _xflux_stage(self, q0, q1, out, t: float, a: float, b: float, dt: float, clock: bool) -> None:
+        """_split_stage with only the x-face fluxes stored (update_stage_xflux), then the primitives of out."""
+        g, ks, dev, real = self.grid, self.ks, self.device, self.real
+        flux, cl = self.fluxes[0], 1 if clock else 0
+        self._axis_fluxes(0, flux)
+        extra = self._extra_rhs(q1, t)
+        if self.split_variant == "pencil":
+            nk, nj, ni = g.interior_shape
+            last = nk if self.dim == 3 else nj
+            seg = self.pencil_segment
+            dims = ((last + seg - 1) // seg, nj if self.dim == 3 else 1, ni)
+            wp.launch(ks.update_stage_pencil, dim=dims, device=dev,
+                      inputs=[self.w, flux, q0, q1, self.rhs if extra else flux, 1 if extra else 0, self.mat,
+                              *self.faces, self.slope_weights[1], self.slope_weights[2], self.axisymmetric, *g.halos,
+                              seg, last, self.limiter, self.riemann, self.low_mach, real(self.thinc_beta), real(a),
+                              real(b), real(dt), real(self.cfg.alpha_min), self.cfg.relax_iterations,
+                              real(self.relax_tolerance), real(np.finfo(self.np_real).eps), self.clock, cl],
+                      outputs=[out, self.counters])
+        else:
+            wp.launch(ks.update_stage_xflux, dim=g.interior_shape, device=dev,
+                      inputs=[self.w, flux, q0, q1, self.rhs if extra else flux, 1 if extra else 0, self.mat,
+                              *self.faces, self.slope_weights[1], self.slope_weights[2], self.axisymmetric, *g.halos,
+                              self.limiter, self.riemann, self.low_mach, real(self.thinc_beta), real(a), real(b),
+                              real(dt), real(self.cfg.alpha_min), self.cfg.relax_iterations,
+                              real(self.relax_tolerance), real(np.finfo(self.np_real).eps), self.clock, cl],
+                      outputs=[out, self.counters])
+        wp.launch(ks.compute_primitives, dim=g.interior_shape, device=dev,
+                  inputs=[out, self.mat, *g.halos, self.clock, cl], outputs=[self.w])
+
+    def _lean_stage(self, q0, q1, out, t: float, a: float, b: float, dt: float, clock: bool) -> None:
+        """_split_stage with one face-flux buffer: axes 0 .. D-2 summed into self.acc, the last axis in the update."""
+        g, ks, dev, real = self.grid, self.ks, self.device, self.real
+        flux, acc, cl = self.fluxes[0], self.acc, 1 if clock else 0
+        for ax in range(self.dim - 1):
+            self._axis_fluxes(ax, flux)
+            wp.launch(ks.accumulate_axis, dim=g.interior_shape, device=dev,
+                      inputs=[self.w, flux, self.faces[ax], ax, 1 if ax == 0 else 0, self.axisymmetric, *g.halos,
+                              self.clock, cl],
+                      outputs=[acc])
+        last = self.dim - 1
+        self._axis_fluxes(last, flux)
+        extra = self._extra_rhs(q1, t)
+        wp.launch(ks.update_stage_lean, dim=g.interior_shape, device=dev,
+                  inputs=[self.w, flux, last, acc, q0, q1, self.rhs if extra else flux, 1 if extra else 0, self.mat,
+                          self.faces[last], self.axisymmetric, *g.halos, real(a), real(b), real(dt),
+                          real(self.cfg.alpha_min), self.cfg.relax_iterations, real(self.relax_tolerance),
+                          real(np.finfo(self.np_real).eps), self.clock, cl],
                   outputs=[out, self.counters])
 
     def step(self, state_in: FluidState, state_out: FluidState, dt: float, clock: bool = False) -> None:
@@ -217,12 +332,11 @@ class FluidSolver:
         g, ks, dev, real = self.grid, self.ks, self.device, self.real
         t0 = state_in.t
         prev = state_in.q
-        nst = len(self.rk)
         fused = self.fused
         for s, (a, b, c) in enumerate(self.rk):
-            out = state_out.q if s == nst - 1 else self.stages[s % 2]
+            out = state_out.q  # every stage into state_out (in place after the first)
             if fused:
-                self.update_primitives(prev, t0 + c * dt, clock)
+                self.update_primitives(prev, t0 + c * dt, clock, c)
                 wp.launch(ks.advance_stage, dim=g.interior_shape, device=dev,
                           inputs=[self.w, state_in.q, prev, self.mat, *self.faces, *self.slope_weights,
                                   self.axisymmetric, *g.halos,
@@ -233,18 +347,18 @@ class FluidSolver:
                           outputs=[out, self.counters])
             else:
                 if s == 0:
-                    self.update_primitives(prev, t0, clock)
+                    self.update_primitives(prev, t0, clock, 0.0)
                 else:
-                    self.boundaries.fill(self.w, t0 + c * dt)
+                    self.boundaries.fill(self.w, t0 + c * dt, clock, c)
                 self._split_stage(state_in.q, prev, out, t0 + c * dt, a, b, dt, clock)
             prev = out
         if not clock:
             state_out.t = t0 + dt
             state_out.step = state_in.step + 1
         if fused:
-            self.update_primitives(state_out.q, t0 + dt, clock)
+            self.update_primitives(state_out.q, t0 + dt, clock, 1.0)
         else:
-            self.boundaries.fill(self.w, t0 + dt)
+            self.boundaries.fill(self.w, t0 + dt, clock, 1.0)
 
     def _signal_rates(self) -> None:
         """self._rate = max (|u| + c) / dx, self._nu_rate = max nu / dx^2 (viscous) over the current primitives."""
@@ -288,18 +402,21 @@ class FluidSolver:
         wp.launch(self.k.clock_set_dt, dim=1, device=self.device, inputs=[self._rate, self._nu_rate],
                   outputs=[self.clock])
         self.step(state_in, state_out, 0.0, clock=True)
-        wp.launch(self.k.clock_advance, dim=1, device=self.device, outputs=[self.clock])
+        wp.launch(self.k.clock_advance, dim=1, device=self.device, inputs=[self.clock, self.dt_history])
 
     def advance_on_clock(self, state: FluidState, spare: FluidState, *, t: float, t_end: float, t_event: float,
                          dt_max: float, tol: float, cfl: float, max_steps: int, graph_steps: int,
-                         run_idle: bool = False):
+                         run_idle: bool = False, graph: bool = True, after_step=None, after_key=()):
         """Up to min(graph_steps, max_steps) steps with dt on the device and one host read at the end.
 
         The stop rule and the dt are the host loop's (gpucav/simulation.py, kernels/fluid/clock.py): steps end
-        at t_end - tol or once t_event <= t + tol.  On CUDA with graph_steps > 1 the steps run as one CUDA graph
-        (captured once per buffer order and K); elsewhere as a loop, which on the CPU stops at the first idle
+        at t_end - tol or once t_event <= t + tol.  On CUDA with graph_steps > 1 (and ``graph``) the steps run as
+        one CUDA graph (captured once per buffer order and K); elsewhere as a loop, which on the CPU stops at the first idle
         step unless ``run_idle`` (tests: idle steps must change nothing).  Returns (state, spare, steps,
-        bad_dt): the buffers swapped after an odd number of steps; bad_dt the offending dt, or None.
+        bad_dt): the buffers swapped after an odd number of steps; bad_dt the offending dt, or None; the steps'
+        dt values are in ``last_dts`` (for stand-alone modules that replay them).  ``after_step()`` launches
+        device work after every step (wall maps, with the clock's dt; captured in the graph too), ``after_key``
+        names the arrays it uses (a new key captures a new graph).
         """
         if self.clock_blocker() is not None:
             raise ValueError(f"fluid: device clock not available: {self.clock_blocker()}")
@@ -307,17 +424,24 @@ class FluidSolver:
         c = np.zeros(CLOCK_SIZE)
         c[T], c[T_END], c[T_EVENT], c[DT_MAX], c[TOL], c[CFL] = t, t_end, t_event, dt_max, tol, cfl
         c[VISC] = 2.0 * self.dim if self.viscous else 0.0
+        mem = self.boundaries.memory_time
+        c[MEM_T] = np.nan if mem is None else mem
         self.clock.assign(c)
+        if self.dt_history.shape[0] < k:
+            self.dt_history = wp.zeros(k, dtype=wp.float64, device=self.device)
+            self._graphs.clear()
         cuda = wp.get_device(self.device).is_cuda
         if not self.fused:
             self.fluxes  # allocated before any capture
-        if cuda and k > 1:
-            key = (state.q.ptr, spare.q.ptr, k)
+        if cuda and graph and k > 1:
+            key = (state.q.ptr, spare.q.ptr, k, tuple(after_key))
             if key not in self._graphs:
                 with wp.ScopedCapture(device=self.device) as cap:
                     a, b = state, spare
                     for _ in range(k):
                         self.step_on_clock(a, b)
+                        if after_step is not None:
+                            after_step()
                         a, b = b, a
                 self._graphs[key] = cap.graph
             wp.capture_launch(self._graphs[key])
@@ -325,11 +449,16 @@ class FluidSolver:
             a, b = state, spare
             for _ in range(k):
                 self.step_on_clock(a, b)
+                if after_step is not None:
+                    after_step()
                 a, b = b, a
                 if not cuda and not run_idle and self.clock.numpy()[DT] <= 0.0:
                     break
         c = self.clock.numpy()
         n = int(c[STEPS])
+        self.last_dts = [float(x) for x in self.dt_history.numpy()[:n]]
+        if self.boundaries.ff_memory:
+            self.boundaries.memory_time = None if np.isnan(c[MEM_T]) else float(c[MEM_T])
         if n % 2:
             state, spare = spare, state
         state.t = float(c[T])
@@ -384,7 +513,7 @@ class FluidSolver:
         return np.array([(q[v] * vol).sum() for v in range(self.nvar)])
 
 
-__all__ = ["FluidSolver", "LIMITER_CODES", "RIEMANN_CODES", "RK_TABLES"]
+__all__ = ["FluidSolver", "LIMITER_CODES", "PATHS", "RIEMANN_CODES", "RK_TABLES"]
 
 
 def advance(solver: FluidSolver, state: FluidState, t_end: float, cfl: float, *, max_steps: int = 10**7,

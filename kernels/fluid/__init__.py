@@ -42,7 +42,7 @@ def kernels_for(real) -> SimpleNamespace:
     """The material-count-independent fluid kernels for one float type (wp.float32 or wp.float64)."""
     ns = SimpleNamespace(real=real, module=f"gpucav_fluid_{real.__name__}", MAX_MATERIALS=relax.MAX_MATERIALS,
                          COUNTERS=relax.COUNTERS)
-    for part in (eos, boundary, diagnostics, reference, viscous, clock):
+    for part in (eos, clock, boundary, diagnostics, reference, viscous):
         part.build(real, ns)
     update.build_common(real, ns)
     return ns

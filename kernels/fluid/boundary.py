@@ -34,7 +34,7 @@ def build(real, ns) -> None:
     Arr = wp.array4d(dtype=real)
     Mat = wp.array2d(dtype=real)
     Vec = wp.array(dtype=real)
-    side_cell, cell_rho_c = ns.side_cell, ns.cell_rho_c
+    side_cell, cell_rho_c, clock_memory_step = ns.side_cell, ns.cell_rho_c, ns.clock_memory_step
     vec3r = ns.vec3r
 
     @wp.func
@@ -189,19 +189,28 @@ def build(real, ns) -> None:
     def advance_far_field(mat: Mat, nmat: int, dim: int, axis: int, side: int, halo: int, ncell: int,
                           hx: int, hy: int, hz: int, p_inf: real, dt_memory: real, store_rate: int, geom: real,
                           ox: real, oy: real, oz: real, xf: Vec, yf: Vec, zf: Vec, xc: Vec, yc: Vec, zc: Vec,
-                          w: Arr, has_offset: int, p_offset: wp.array2d(dtype=real),
+                          w: Arr, has_offset: int, p_offset: wp.array2d(dtype=real), clock: wp.array(dtype=wp.float64),
+                          use_clock: int, stage_c: wp.float64,
                           ff_memory: wp.array2d(dtype=real), ff_rate: wp.array2d(dtype=real)):
         """Radiation-condition memory of one far-field side, per boundary face (t1, t0):
         V += dt_memory * rate (forward Euler from the last accepted time), then, if store_rate,
         rate = -geom c p' / R from the first interior cell (p' = p - p_inf) and the face's distance R
-        from the origin (see the module docstring); with ``has_offset`` p_inf + p_offset[t1, t0] for p_inf."""
+        from the origin (see the module docstring); with ``has_offset`` p_inf + p_offset[t1, t0] for p_inf.
+        ``use_clock``: dt_memory and store_rate from the device clock at stage time t + stage_c dt
+        (kernels/fluid/clock.py clock_memory_step)."""
+        dtm = dt_memory
+        store = store_rate
+        if use_clock != 0:
+            dtc, stc = clock_memory_step(clock, stage_c)
+            dtm = real(dtc)
+            store = stc
         t1, t0 = wp.tid()
         first = halo
         if side == 1:
             first = halo + ncell - 1
         i, j, k = side_cell(axis, first, t0, t1, hx, hy, hz)
-        ff_memory[t1, t0] = ff_memory[t1, t0] + dt_memory * ff_rate[t1, t0]
-        if store_rate != 0:
+        ff_memory[t1, t0] = ff_memory[t1, t0] + dtm * ff_rate[t1, t0]
+        if store != 0:
             p = w[2 * nmat + dim, k, j, i]
             rho, c = cell_rho_c(w, mat, nmat, dim, i, j, k)
             R = face_distance(dim, axis, side, i, j, k, xf, yf, zf, xc, yc, zc, ox, oy, oz)

@@ -12,7 +12,13 @@ the viscous factor 2 D (0: no viscous limit), the count of steps taken and a blo
                    positive sets BAD (and the dt in BAD_DT) and idles the rest;
     stage kernels  read dt = real(clock[DT]) and do nothing when it is 0 (kernels/fluid/update.py,
                    fused.py, relax.py: ``use_clock``);
-    clock_advance  t += dt, steps += 1 when dt > 0.
+    clock_advance  dt_history[steps] = dt, t += dt, steps += 1 when dt > 0 (the host replays the dt sequence
+                   to stand-alone modules, e.g. the spherical-bubble ODE, after the run of steps).
+
+The far-field radiation memory (kernels/fluid/boundary.py advance_far_field) takes its forward-Euler step
+from the clock too: at a fill of stage time t_s = t + c dt it integrates over t_s - MEM_T when t_s > MEM_T
+(MEM_T: the latest fill time, NaN: none yet) and ``clock_memory_time`` then stores t_s, as the host does
+with Boundaries.memory_time.
 
 The arithmetic is the host's, in float64 (t, t_end - t, CFL / rate), so a device-clock run takes the
 same dt sequence bit for bit.  Idle steps let a CUDA graph of K steps end at an output time: the steps
@@ -21,8 +27,8 @@ after it do nothing.
 
 import warp as wp
 
-T, DT, T_END, T_EVENT, DT_MAX, TOL, CFL, VISC, STEPS, BAD, BAD_DT = range(11)
-CLOCK_SIZE = 11
+T, DT, T_END, T_EVENT, DT_MAX, TOL, CFL, VISC, STEPS, BAD, BAD_DT, MEM_T = range(12)
+CLOCK_SIZE = 12
 
 
 def build(real, ns) -> None:
@@ -65,11 +71,38 @@ def build(real, ns) -> None:
         clock[DT] = dt
 
     @wp.kernel(module=ns.module, enable_backward=False)
-    def clock_advance(clock: Clock):
-        """t += dt and one more step, unless the step was idle (one thread)."""
+    def clock_advance(clock: Clock, dt_history: Clock):
+        """dt_history[steps] = dt, t += dt and one more step, unless the step was idle (one thread)."""
         dt = clock[DT]
         if dt > wp.float64(0.0):
+            n = int(clock[STEPS])
+            if n < dt_history.shape[0]:
+                dt_history[n] = dt
             clock[T] = clock[T] + dt
             clock[STEPS] = clock[STEPS] + wp.float64(1.0)
 
+    @wp.func
+    def clock_memory_step(clock: Clock, stage_c: wp.float64):
+        """(dt of the radiation memory as the host's Boundaries.fill takes it, 1 if the rate is stored) at the
+        fill of stage time t + c dt."""
+        ts = clock[T] + stage_c * clock[DT]
+        last = clock[MEM_T]
+        dtm = wp.float64(0.0)
+        store = int(1)
+        if not wp.isnan(last):
+            if ts > last:
+                dtm = ts - last
+            if ts < last:
+                store = 0
+        return dtm, store
+
+    @wp.kernel(module=ns.module, enable_backward=False)
+    def clock_memory_time(clock: Clock, stage_c: wp.float64):
+        """MEM_T = t + c dt after a fill that stored the memory rate (one thread)."""
+        ts = clock[T] + stage_c * clock[DT]
+        last = clock[MEM_T]
+        if wp.isnan(last) or ts >= last:
+            clock[MEM_T] = ts
+
     ns.clock_set_dt, ns.clock_advance = clock_set_dt, clock_advance
+    ns.clock_memory_step, ns.clock_memory_time = clock_memory_step, clock_memory_time

@@ -55,15 +55,22 @@ def build(real, ns) -> None:
 
     @wp.kernel(module=ns.module, enable_backward=False)
     def accumulate_wall_loads(w: Arr, nmat: int, dim: int, axis: int, cell: int, hx: int, hy: int, hz: int,
-                              dt: real, p_ref: real, p_wall: wp.array2d(dtype=real),
+                              dt: real, p_ref: real, clock: wp.array(dtype=wp.float64), use_clock: int,
+                              p_wall: wp.array2d(dtype=real),
                               peak: wp.array2d(dtype=real), impulse: wp.array2d(dtype=real)):
         """Wall map of the first cell next to the wall (index ``cell`` along ``axis``):
-        p_wall = p, peak = max(peak, p), impulse += (p - p_ref) dt."""
+        p_wall = p, peak = max(peak, p), impulse += (p - p_ref) dt (use_clock: the device clock's dt)."""
+        if use_clock != 0:
+            if clock[1] <= wp.float64(0.0):
+                return
+        dts = dt
+        if use_clock != 0:
+            dts = real(clock[1])
         t1, t0 = wp.tid()
         i, j, k = side_cell(axis, cell, t0, t1, hx, hy, hz)
         p = w[2 * nmat + dim, k, j, i]
         p_wall[t1, t0] = p
         peak[t1, t0] = wp.max(peak[t1, t0], p)
-        impulse[t1, t0] = impulse[t1, t0] + (p - p_ref) * dt
+        impulse[t1, t0] = impulse[t1, t0] + (p - p_ref) * dts
 
     ns.max_signal_rate, ns.find_bad_cell, ns.accumulate_wall_loads = max_signal_rate, find_bad_cell, accumulate_wall_loads

@@ -64,10 +64,21 @@ def build(real, ns) -> None:
 
     @wp.kernel(module=ns.module, enable_backward=False)
     def fill_nozzle_halo(nmat: int, dim: int, axis: int, side: int, halo: int, ncell: int, hx: int, hy: int, hz: int,
-                         inflow: Vec, speed: real, profile: int, radius: real, theta: real, c0: real, c1: real,
-                         strain: real, t: real, a_long: real, omega_long: real, a_az: real, nmodes: int,
-                         modes: Map, xc: Vec, yc: Vec, zc: Vec, w: Arr):
-        """Ghost layers of a nozzle side (module docstring); ``modes`` rows (m, phase_m, omega_m, psi_m)."""
+                         inflow: Vec, speed_in: real, profile: int, radius: real, theta: real, c0: real, c1: real,
+                         strain: real, t_in: real, a_long: real, omega_long: real, a_az: real, nmodes: int,
+                         modes: Map, xc: Vec, yc: Vec, zc: Vec, clock: wp.array(dtype=wp.float64), use_clock: int,
+                         stage_c: wp.float64, ramp: wp.float64, w: Arr):
+        """Ghost layers of a nozzle side (module docstring); ``modes`` rows (m, phase_m, omega_m, psi_m).
+        use_clock: the time is the device clock's t + stage_c dt, and the face speed follows the start-up
+        ramp there, speed sin^2(pi t / (2 ramp)) for t < ramp, in the host's float64 arithmetic."""
+        t = t_in
+        speed = speed_in
+        if use_clock != 0:
+            tt = clock[0] + stage_c * clock[1]
+            t = real(tt)
+            if ramp > wp.float64(0.0) and tt < ramp:
+                sn = wp.sin(wp.float64(0.5) * wp.float64(3.141592653589793) * wp.max(tt, wp.float64(0.0)) / ramp)
+                speed = real(wp.float64(speed) * (sn * sn))
         kk, jj, ii = wp.tid()
         i = ii + hx
         j = jj + hy
@@ -138,8 +149,16 @@ def build(real, ns) -> None:
     @wp.kernel(module=ns.module, enable_backward=False)
     def accumulate_wall_shear(w: Arr, visc: Vec, nmat: int, dim: int, axis: int, side: int, halo: int, ncell: int,
                               hx: int, hy: int, hz: int, xc: Vec, yc: Vec, zc: Vec, xf: Vec, yf: Vec, zf: Vec,
-                              dt: real, tau0: Map, tau1: Map, tau_abs: Map, peak: Map, sumsq: Map):
-        """Wall-shear maps of one wall side, per face (t1, t0) (module docstring)."""
+                              dt: real, clock: wp.array(dtype=wp.float64), use_clock: int,
+                              tau0: Map, tau1: Map, tau_abs: Map, peak: Map, sumsq: Map):
+        """Wall-shear maps of one wall side, per face (t1, t0) (module docstring); use_clock: dt from the
+        device clock (kernels/fluid/clock.py), nothing on an idle step."""
+        if use_clock != 0:
+            if clock[1] <= wp.float64(0.0):
+                return
+        dts = dt
+        if use_clock != 0:
+            dts = real(clock[1])
         t1, t0 = wp.tid()
         first = halo
         second = halo + 1
@@ -176,7 +195,7 @@ def build(real, ns) -> None:
         tau1[t1, t0] = s1
         tau_abs[t1, t0] = a
         peak[t1, t0] = wp.max(peak[t1, t0], a)
-        sumsq[t1, t0] = sumsq[t1, t0] + a * a * dt
+        sumsq[t1, t0] = sumsq[t1, t0] + a * a * dts
 
     @wp.kernel(module=ns.module, enable_backward=False)
     def no_slip_quadratic_ghost(nmat: int, dim: int, axis: int, side: int, halo: int, ncell: int,

@@ -327,12 +327,20 @@ def build(real, ns) -> None:
     @wp.kernel(module=ns.module, enable_backward=False)
     def accumulate_wall_face_loads(w: Arr, mat: Mat, sw: Vec, axis: int, face: int, hx: int, hy: int, hz: int,
                                    limiter: int, riemann: int, low_mach: int, beta: real, dt: real, p_ref: real,
+                                   clock: wp.array(dtype=wp.float64), use_clock: int,
                                    p_wall: wp.array2d(dtype=real), peak: wp.array2d(dtype=real),
                                    impulse: wp.array2d(dtype=real)):
         """Wall map from the wall face itself (index ``face`` along ``axis``, ghosts filled): the face's
         normal-momentum flux, i.e. the pressure the scheme applies to the wall (p* of the Riemann problem
         between the first cell and its mirror; plus rho* v_wall^2 on a moving wall);
-        p_wall = that, peak = max(peak, p_wall), impulse += (p_wall - p_ref) dt."""
+        p_wall = that, peak = max(peak, p_wall), impulse += (p_wall - p_ref) dt (use_clock: the device
+        clock's dt, nothing on an idle step)."""
+        if use_clock != 0:
+            if clock[1] <= wp.float64(0.0):
+                return
+        dts = dt
+        if use_clock != 0:
+            dts = real(clock[1])
         t1, t0 = wp.tid()
         i, j, k = side_cell(axis, face, t0, t1, hx, hy, hz)
         di, dj, dk = axis_offsets(axis)
@@ -343,7 +351,7 @@ def build(real, ns) -> None:
                 p = f[3 * N + d]
         p_wall[t1, t0] = p
         peak[t1, t0] = wp.max(peak[t1, t0], p)
-        impulse[t1, t0] = impulse[t1, t0] + (p - p_ref) * dt
+        impulse[t1, t0] = impulse[t1, t0] + (p - p_ref) * dts
 
     ns.accumulate_wall_face_loads = accumulate_wall_face_loads
     ns.thinc_face, ns.limited_slope, ns.hll = thinc_face, limited_slope, hll

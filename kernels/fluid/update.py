@@ -12,7 +12,9 @@ radial axis: r_-+ / (r_c dr), r_c = (r_- + r_+)/2) and u_f the face velocities o
 divergence of every axis from the stored face fluxes, adds an optional extra right-hand side (viscous
 stresses, external sources), forms the SSP-RK stage q_out = a q0 + b (q1 + dt L), relaxes the cell
 (relax.relax_cell) and writes both q_out and its primitives, so no separate combine, relaxation or
-primitive launch follows.
+primitive launch follows.  The lean split path keeps one face-flux buffer for all axes: per axis but the
+last, face fluxes then ``accumulate_axis`` into a right-hand-side array; the last axis's fluxes go straight
+into ``update_stage_lean`` (NV + 1 + NV values per cell instead of D (NV + 1)).
 """
 
 import warp as wp
@@ -121,8 +123,70 @@ def build(real, ns) -> None:
         for v in range(NP):
             w[v, k, j, i] = wv[v]
 
+    @wp.func
+    def add_stored_axis_of(rhs: vecF, flux: Arr, faces: Vec, axis: int, i: int, j: int, k: int, axisymmetric: int,
+                           alpha: vecM, p: real):
+        """add_stored_axis for axis 0, 1 or 2 (the radial flag on axis 0 only, as in update_stage)."""
+        if axis == 0:
+            return add_stored_axis(rhs, flux, faces, i, i, j, k, 1, 0, 0, axisymmetric, alpha, p)
+        if axis == 1:
+            return add_stored_axis(rhs, flux, faces, j, i, j, k, 0, 1, 0, 0, alpha, p)
+        return add_stored_axis(rhs, flux, faces, k, i, j, k, 0, 0, 1, 0, alpha, p)
+
+    @wp.kernel(module=ns.module, enable_backward=False)
+    def accumulate_axis(w: Arr, flux: Arr, faces: Vec, axis: int, first: int, axisymmetric: int, hx: int, hy: int,
+                        hz: int, clock: Clock, use_clock: int, acc: Arr):
+        """Lean split path: acc (+)= one axis's divergence and non-conservative terms from its stored face
+        fluxes (first != 0: acc starts from zero), in update_stage's order, so the sum is the same bit for bit."""
+        if use_clock != 0:
+            if clock[1] <= wp.float64(0.0):
+                return
+        kk, jj, ii = wp.tid()
+        i = ii + hx
+        j = jj + hy
+        k = kk + hz
+        alpha = cell_alpha(w, i, j, k)
+        p = w[2 * N + D, k, j, i]
+        rhs = vecF()
+        if first == 0:
+            for v in range(NV):
+                rhs[v] = acc[v, k, j, i]
+        rhs = add_stored_axis_of(rhs, flux, faces, axis, i, j, k, axisymmetric, alpha, p)
+        for v in range(NV):
+            acc[v, k, j, i] = rhs[v]
+
+    @wp.kernel(module=ns.module, enable_backward=False)
+    def update_stage_lean(w: Arr, flux: Arr, axis: int, acc: Arr, q0: Arr, q1: Arr, extra: Arr, use_extra: int,
+                          mat: Mat, faces: Vec, axisymmetric: int, hx: int, hy: int, hz: int, a: real, b: real,
+                          dt: real, alpha_min: real, iters: int, tol: real, eps: real, clock: Clock, use_clock: int,
+                          q_out: Arr, counters: wp.array(dtype=wp.int32)):
+        """update_stage with the other axes' terms summed in acc (accumulate_axis) and the last axis's face
+        fluxes in ``flux``: one face-flux buffer for all axes instead of one per axis."""
+        if use_clock != 0:
+            if clock[1] <= wp.float64(0.0):
+                return
+        dts = clock_dt(dt, clock, use_clock)
+        kk, jj, ii = wp.tid()
+        i = ii + hx
+        j = jj + hy
+        k = kk + hz
+        alpha = cell_alpha(w, i, j, k)
+        p = w[2 * N + D, k, j, i]
+        rhs = vecF()
+        for v in range(NV):
+            rhs[v] = acc[v, k, j, i]
+        rhs = add_stored_axis_of(rhs, flux, faces, axis, i, j, k, axisymmetric, alpha, p)
+        if use_extra != 0:
+            for v in range(NV):
+                rhs[v] = rhs[v] + extra[v, k, j, i]
+        qv = relaxed_stage(q0, q1, rhs, i, j, k, a, b, dts, mat, alpha_min, iters, tol, eps, q_out, counters)
+        wv = primitives_of(qv, mat)
+        for v in range(NP):
+            w[v, k, j, i] = wv[v]
+
+    ns.accumulate_axis, ns.update_stage_lean = accumulate_axis, update_stage_lean
     ns.face_metric, ns.add_face_terms, ns.update_stage = face_metric, add_face_terms, update_stage
-    ns.relaxed_stage, ns.cell_alpha = relaxed_stage, cell_alpha
+    ns.relaxed_stage, ns.cell_alpha, ns.add_stored_axis = relaxed_stage, cell_alpha, add_stored_axis
 
 
 def build_common(real, ns) -> None:
