@@ -27,7 +27,7 @@ TOL = 1e-12 * 2e-6
 def _host_steps(sv, st, steps, cfl, t_end, t_event):
     """The host loop of gpucav.simulation for a fluid-only run: dt = min(t_end - t, t_event - t, eq. 22)."""
     other = sv.new_state()
-    ts = []
+    ts, dts = [], []
     for _ in range(steps):
         if not (st.t < t_end - TOL) or t_event <= st.t + TOL:
             break
@@ -35,12 +35,13 @@ def _host_steps(sv, st, steps, cfl, t_end, t_event):
         sv.step(st, other, dt)
         st, other = other, st
         ts.append(st.t)
-    return st, ts
+        dts.append(dt)
+    return st, ts, dts
 
 
 def _clock_steps(sv, st, steps, cfl, t_end, t_event, k, run_idle=False):
     spare = sv.new_state()
-    ts, done = [], 0
+    ts, done, dts = [], 0, []
     while done < steps:
         st, spare, n, bad = sv.advance_on_clock(st, spare, t=st.t, t_end=t_end, t_event=t_event, dt_max=np.inf,
                                                 tol=TOL, cfl=cfl, max_steps=steps - done, graph_steps=k,
@@ -50,14 +51,16 @@ def _clock_steps(sv, st, steps, cfl, t_end, t_event, k, run_idle=False):
             break
         done += n
         ts.append(st.t)
-    return st, ts, done
+        dts += sv.last_dts
+    return st, ts, done, dts
 
 
 @pytest.mark.parametrize("fused", [True, False], ids=["fused", "split"])
 def test_device_clock_equals_host_loop_bitwise(fused):
     """A moving gas ellipse in a periodic box (2D, two materials), 12 steps with an output time inside:
     the device clock in runs of 5 steps (idle steps after the output time run too) ends at the same t and
-    state, bit for bit, as the host loop, on the fused (CPU default) and the split (CUDA default) path."""
+    state, bit for bit, with the same dt sequence, as the host loop, on the fused (CPU default) and the split
+    (CUDA default) path; the last step is the one clipped to the output time."""
     t_event = None
     runs = []
     for clock in (False, True):
@@ -67,13 +70,13 @@ def test_device_clock_equals_host_loop_bitwise(fused):
         if t_event is None:
             t_event = 7.5 * sv.max_dt(0.5)  # lands between steps 7 and 8: step 8 is clipped to it
         if clock:
-            st, ts, n = _clock_steps(sv, st, 12, 0.5, 2e-6, t_event, 5, run_idle=True)
+            st, ts, n, dts = _clock_steps(sv, st, 12, 0.5, 2e-6, t_event, 5, run_idle=True)
         else:
-            st, ts = _host_steps(sv, st, 12, 0.5, 2e-6, t_event)
+            st, ts, dts = _host_steps(sv, st, 12, 0.5, 2e-6, t_event)
             n = len(ts)
-        runs.append((st.q.numpy(), st.t, n, ts[-1], sv.w.numpy(), sv.counter_values()))
+        runs.append((st.q.numpy(), st.t, n, dts, sv.w.numpy(), sv.counter_values()))
     (qa, ta, na, la, wa, ca), (qb, tb, nb, lb, wb, cb) = runs
-    assert na == nb == 8 and ta == tb == t_event and la == lb
+    assert na == nb == 8 and ta == tb == t_event and la == lb and la[-1] < la[-2]
     assert np.array_equal(qa, qb) and np.array_equal(wa, wb) and ca == cb
 
 
@@ -92,9 +95,9 @@ def test_k_step_run_equals_single_steps_and_idle_steps_do_nothing():
     sv1.initial_state()
     sv1._signal_rates()
     assert float(sv1._nu_rate.numpy()[0]) * 4 > float(sv1._rate.numpy()[0])  # the viscous limit decides dt
-    s1, t1, n1 = _clock_steps(sv1, sv1.initial_state(), 6, 0.4, 1.0, 1.0, 1)
-    s6, t6, n6 = _clock_steps(sv6, sv6.initial_state(), 6, 0.4, 1.0, 1.0, 6)
-    assert n1 == n6 == 6 and t1[-1] == t6[-1] and s1.step == s6.step == 6
+    s1, t1, n1, d1 = _clock_steps(sv1, sv1.initial_state(), 6, 0.4, 1.0, 1.0, 1)
+    s6, t6, n6, d6 = _clock_steps(sv6, sv6.initial_state(), 6, 0.4, 1.0, 1.0, 6)
+    assert n1 == n6 == 6 and t1[-1] == t6[-1] and s1.step == s6.step == 6 and d1 == d6 and len(t6) == 1
     assert np.array_equal(s1.q.numpy(), s6.q.numpy()) and np.array_equal(sv1.w.numpy(), sv6.w.numpy())
     q, w, cnt = s6.q.numpy().copy(), sv6.w.numpy().copy(), sv6.counters.numpy().copy()
     spare = sv6.new_state()
@@ -173,7 +176,7 @@ def _cuda_runs(k, graph, path, clock=True, steps=24, precision="float64", device
     st = sv.initial_state()
     t_event = 20.5 * sv.max_dt(0.5)
     if not clock:
-        st, ts = _host_steps(sv, st, steps, 0.5, 2e-6, t_event)
+        st, ts, _dts = _host_steps(sv, st, steps, 0.5, 2e-6, t_event)
         return st.q.numpy(), st.t, len(ts)
     spare, done = sv.new_state(), 0
     while done < steps:
