@@ -30,8 +30,11 @@ from gpucav.device import select
 from gpucav.fluid.options import Geometry
 from gpucav.io import h5
 from gpucav.nuclei.distributed import DistributedNucleiModule
+from gpucav.contracts import BlowUp
+from gpucav.fluid.distributed import make_module as make_fluid
 from gpucav.runner import run_case
 from gpucav.schema import ConfigError
+from gpucav.simulation import Simulation, build_simulation
 
 HERE = Path(__file__).resolve().parent
 CASE = str(HERE / "data" / "mpi_nuclei_stream.py")
@@ -158,3 +161,28 @@ def test_what_is_not_decomposed_is_refused_with_the_field_named():
         DistributedNucleiModule(rz, select("cpu"))
     with pytest.raises(ConfigError, match="nuclei.conversion: not supported on several MPI ranks"):
         DistributedNucleiModule(cases.build("nuclei_conversion", {}), select("cpu"))
+
+
+def test_one_block_module_equals_the_plain_module_and_names_a_broken_nucleus():
+    """DistributedNucleiModule on a single block (no MPI: the wide box, ghosts and migration degenerate to this
+    rank) runs the case bitwise like NucleiModule; a broken radius stops it with the nucleus's ident."""
+    case = cases.build(CASE, {"output.samples": "3"})
+    dev = select("cpu")
+    plain = build_simulation(case, dev)
+    fluid = make_fluid(case, dev)
+    nuclei = DistributedNucleiModule(case, dev)
+    nuclei.couple(fluid)
+    block = Simulation(case=case, modules=[fluid, nuclei], fluid=fluid, nuclei=nuclei)
+    for sim in (plain, block):
+        sim.advance(case.time.t_end / 2)
+    a, b = plain.state_dict(), block.state_dict()
+    assert sorted(a) == sorted(b)
+    assert [k for k in a if not np.array_equal(np.asarray(a[k]), np.asarray(b[k]), equal_nan=True)] == []
+    s = nuclei.solver
+    ident = s.ident[: s.count].numpy()
+    slot = int(np.flatnonzero(s.active[: s.count].numpy())[-1])
+    R = s.R.numpy().copy()
+    R[slot] = np.nan
+    s.R.assign(R)
+    with pytest.raises(BlowUp, match=f"nucleus {int(ident[slot])} in cell"):
+        block.advance()
