@@ -56,6 +56,7 @@ def test_memory_table_lists_the_live_arrays(path):
     padded = int(np.prod(sv.grid.array_shape))
     assert t["grid_bytes"] == sum(r["bytes"] for r in t["rows"] if r["grid"]) == 8 * values * padded
     assert 4 * values == {"split": 244, "split_lean": 196, "split_x": 156, "pencil": 156, "fused": 112}[path]
+    assert sv.values_per_cell() == values  # the model the CUDA path choice uses
     assert (largest_cube(4.0 * values, 80e9) >= 768) == (path in ("split_x", "pencil", "fused"))
 
 
@@ -82,8 +83,9 @@ def test_one_buffer_paths_equal_split_bitwise(name):
         sv = FluidSolver(cfg)
         sv.set_path(path)
         sv.pencil_segment = 4
-        st, _ = _run(sv, 4)
+        st, other = _run(sv, 4)
         out.append((st.q.numpy(), sv.w.numpy(), sv.path))
+        assert memory_table(sv, [st, other])["grid_values_per_cell"] == sv.values_per_cell()
     assert [o[2] for o in out] == ["split", "split_lean", "split_x", "pencil"]
     for o in out[1:]:
         assert np.array_equal(out[0][0], o[0]) and np.array_equal(out[0][1], o[1])

@@ -139,6 +139,16 @@ class FluidSolver:
         #: pencil_segment cells: its faces evaluated once); all four give the same result bit for bit
         self.split_variant = "split"
         self.pencil_segment = 16
+        # a split grid that would not fit the card's free memory takes the pencil path (fewest bytes of the
+        # stored-flux paths, same result); free memory is read before the two states are allocated
+        dv = wp.get_device(dev)
+        if dv.is_cuda and dv.free_memory:
+            itemsize = np.dtype(self.np_real).itemsize
+            need = self.values_per_cell("split") * itemsize * int(np.prod(shp))
+            if need > 0.9 * (dv.free_memory + self.w.capacity):
+                self.split_variant = "pencil"
+                log.info("fluid: the split path needs %.1f GB of %.1f GB free: pencil path (%d values per cell)",
+                         need / 1e9, dv.free_memory / 1e9, self.values_per_cell("pencil"))
 
     @property
     def fused(self) -> bool:
@@ -154,6 +164,16 @@ class FluidSolver:
     def path(self) -> str:
         """The stage path steps take now (one of PATHS)."""
         return "fused" if self.fused else (self.split_variant if self.dim > 1 else "split")
+
+    def values_per_cell(self, path: str | None = None) -> int:
+        """Grid-array values per padded cell of a path (default: the current one): two states, the primitives,
+        the face-flux arrays and the summed right-hand side of split_lean (gpucav/fluid/memory.py measures the
+        live arrays; the extra right-hand side of viscosity / sources adds nvar)."""
+        path = self.path if path is None else path
+        nv, d = self.nvar, self.dim
+        flux = {"fused": 0, "split": d * (nv + 1), "split_lean": (nv + 1) + (nv if d > 1 else 0),
+                "split_x": nv + 1, "pencil": nv + 1}[path if d > 1 or path == "fused" else "split"]
+        return 2 * nv + self.nprim + flux + (nv if self.viscous else 0)
 
     @property
     def lean(self) -> bool:
