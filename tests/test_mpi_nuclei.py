@@ -99,6 +99,43 @@ def assert_same_run(out: Path, ref: Path) -> None:
     assert [k for k in sb if not np.array_equal(sa[k], sb[k], equal_nan=True)] == []
 
 
+def test_one_block_module_equals_the_plain_module_and_names_a_broken_nucleus():
+    """DistributedNucleiModule on a single block (no MPI: the wide box, ghosts and migration degenerate to this
+    rank) runs the case bitwise like NucleiModule; a broken radius stops it with the nucleus's ident.  (First in
+    the file: it compiles the block kernels once here, not in every rank of the runs below.)"""
+    case = cases.build(CASE, {"output.samples": "3"})
+    dev = select("cpu")
+    plain = build_simulation(case, dev)
+    fluid = make_fluid(case, dev)
+    nuclei = DistributedNucleiModule(case, dev)
+    nuclei.couple(fluid)
+    block = Simulation(case=case, modules=[fluid, nuclei], fluid=fluid, nuclei=nuclei)
+    for sim in (plain, block):
+        sim.advance(case.time.t_end / 2)
+    a, b = plain.state_dict(), block.state_dict()
+    assert sorted(a) == sorted(b)
+    assert [k for k in a if not np.array_equal(np.asarray(a[k]), np.asarray(b[k]), equal_nan=True)] == []
+    s = nuclei.solver
+    ident = s.ident[: s.count].numpy()
+    slot = int(np.flatnonzero(s.active[: s.count].numpy())[-1])
+    R = s.R.numpy().copy()
+    R[slot] = np.nan
+    s.R.assign(R)
+    with pytest.raises(BlowUp, match=f"nucleus {int(ident[slot])} in cell"):
+        block.advance()
+
+
+def test_what_is_not_decomposed_is_refused_with_the_field_named():
+    """r-z nuclei and nucleus <-> gas conversion stop a several-rank run at once (ConfigError: exit code 2 on
+    every rank, the message names the section); checked before any MPI call, so one process shows it."""
+    base = cases.build(CASE, {})
+    rz = dataclasses.replace(base, fluid=dataclasses.replace(base.fluid, geometry=Geometry.AXISYMMETRIC))
+    with pytest.raises(ConfigError, match="nuclei: on several MPI ranks only on a 3D grid"):
+        DistributedNucleiModule(rz, select("cpu"))
+    with pytest.raises(ConfigError, match="nuclei.conversion: not supported on several MPI ranks"):
+        DistributedNucleiModule(cases.build("nuclei_conversion", {}), select("cpu"))
+
+
 @pytest.fixture(scope="module")
 def runs(tmp_path_factory):
     """One rank and two from t = 0; four restarted from the one-rank checkpoint half-way (the load on several
@@ -150,39 +187,3 @@ def test_whole_run_on_more_ranks_bitwise(runs, tmp_path, ranks):
     """From t = 0 on 4 ranks (2 x 2), and on 3 (x split 6 | 5 | 5: the +-6-cell sampling box of a block reaches
     through the next block into the one after it)."""
     assert_same_run(run(ranks, tmp_path / f"ranks{ranks}"), runs[1])
-
-
-def test_what_is_not_decomposed_is_refused_with_the_field_named():
-    """r-z nuclei and nucleus <-> gas conversion stop a several-rank run at once (ConfigError: exit code 2 on
-    every rank, the message names the section); checked before any MPI call, so one process shows it."""
-    base = cases.build(CASE, {})
-    rz = dataclasses.replace(base, fluid=dataclasses.replace(base.fluid, geometry=Geometry.AXISYMMETRIC))
-    with pytest.raises(ConfigError, match="nuclei: on several MPI ranks only on a 3D grid"):
-        DistributedNucleiModule(rz, select("cpu"))
-    with pytest.raises(ConfigError, match="nuclei.conversion: not supported on several MPI ranks"):
-        DistributedNucleiModule(cases.build("nuclei_conversion", {}), select("cpu"))
-
-
-def test_one_block_module_equals_the_plain_module_and_names_a_broken_nucleus():
-    """DistributedNucleiModule on a single block (no MPI: the wide box, ghosts and migration degenerate to this
-    rank) runs the case bitwise like NucleiModule; a broken radius stops it with the nucleus's ident."""
-    case = cases.build(CASE, {"output.samples": "3"})
-    dev = select("cpu")
-    plain = build_simulation(case, dev)
-    fluid = make_fluid(case, dev)
-    nuclei = DistributedNucleiModule(case, dev)
-    nuclei.couple(fluid)
-    block = Simulation(case=case, modules=[fluid, nuclei], fluid=fluid, nuclei=nuclei)
-    for sim in (plain, block):
-        sim.advance(case.time.t_end / 2)
-    a, b = plain.state_dict(), block.state_dict()
-    assert sorted(a) == sorted(b)
-    assert [k for k in a if not np.array_equal(np.asarray(a[k]), np.asarray(b[k]), equal_nan=True)] == []
-    s = nuclei.solver
-    ident = s.ident[: s.count].numpy()
-    slot = int(np.flatnonzero(s.active[: s.count].numpy())[-1])
-    R = s.R.numpy().copy()
-    R[slot] = np.nan
-    s.R.assign(R)
-    with pytest.raises(BlowUp, match=f"nucleus {int(ident[slot])} in cell"):
-        block.advance()
