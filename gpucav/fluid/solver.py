@@ -347,8 +347,9 @@ class FluidSolver:
         """Advance state_in by dt into state_out (SSP-RK, relaxation after each stage); self.w follows state_out.
 
         ``clock``: the kernels take dt from the device clock (self.clock, set by clock_set_dt) and do nothing on
-        an idle step; state_out.t and .step are then left to advance_on_clock.  Only for time-independent
-        boundaries (clock_blocker): the ghost fills see t0 for every stage."""
+        an idle step; state_out.t and .step are then left to advance_on_clock.  The ghost fills then take the stage
+        time t + c dt from the clock where they depend on it (radiation memory, nozzle); the rest must not
+        (clock_blocker)."""
         g, ks, dev, real = self.grid, self.ks, self.device, self.real
         t0 = state_in.t
         prev = state_in.q
@@ -451,8 +452,12 @@ class FluidSolver:
             self.dt_history = wp.zeros(k, dtype=wp.float64, device=self.device)
             self._graphs.clear()
         cuda = wp.get_device(self.device).is_cuda
-        if not self.fused:
-            self.fluxes  # allocated before any capture
+        if not self.fused:  # lazily allocated arrays exist before any capture
+            self.fluxes
+            if self.path == "split_lean":
+                self.acc
+        if self.viscous or self.source is not None:
+            self.rhs
         if cuda and graph and k > 1:
             key = (state.q.ptr, spare.q.ptr, k, tuple(after_key))
             if key not in self._graphs:
