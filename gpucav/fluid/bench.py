@@ -34,6 +34,7 @@ import time
 import numpy as np
 import warp as wp
 
+from ..kernels.fluid import kernels_for
 from ..materials import Eos, density_from_pressure
 from .options import (AxisConfig, Boundary, BoundaryConfig, Ellipsoid, FluidConfig, Geometry, InitialConfig, Limiter,
                       MaterialConfig, RegionState, Riemann, TimeScheme)
@@ -170,8 +171,6 @@ def _bench_precision(device: str, n: int, steps: int, precision: str, graph: boo
         out["best_fraction_of_peak"] = traffic / best / 1e9 / float(peak_gbs)
     if wp.get_device(device).is_cuda:
         out["kernel_ms_per_step"] = _kernel_breakdown(step_with_dt, device)
-    out.update(_bench_reference(device, n, steps, precision, sv))
-    out["ratio_to_reference"] = out["grind_ns"] / out["reference_grind_ns"]
     out["counters"] = sv.counter_values()
     return out
 
@@ -189,11 +188,13 @@ def _kernel_breakdown(step, device: str) -> dict:
     return dict(sorted(acc.items(), key=lambda kv: -kv[1]))
 
 
-def _bench_reference(device: str, n: int, steps: int, precision: str, sv: FluidSolver) -> dict:
-    k, real = sv.k, sv.real
+def _bench_reference(device: str, n: int, steps: int, precision: str) -> dict:
+    """The fused single-material reference kernel on n^3 cells (its own arrays, freed on return)."""
+    real = wp.float64 if precision == "float64" else wp.float32
+    k = kernels_for(real)
     h = 2
     shape = (5, n + 2 * h, n + 2 * h, n + 2 * h)
-    U = np.zeros(shape, dtype=sv.np_real)
+    U = np.zeros(shape, dtype=np.float64 if precision == "float64" else np.float32)
     x = np.arange(n + 2 * h)
     r = 1.0 + 0.1 * np.sin(2 * np.pi * x / n)
     U[0] = r[None, None, :] * np.ones(shape[1:])
@@ -308,8 +309,15 @@ def run_bench(device, n=64, steps: int = 10, precisions=("float32", "float64"), 
            "definition": "grind_ns = step time / (cells x equations x RHS evaluations per step); step_s: host "
                          "clock (eq. 22 read on the host every step, the path before issue 18); clock_step_s: "
                          "device clock, K steps per host read; graph_step_s: the K steps as one CUDA graph",
-           "results": [_bench_precision(dev, e, steps, p, graph, path, memory_gb, peak, graph_steps)
-                       for e in _ints(n) for p in precisions for path in paths]}
+           "results": []}
+    for e in _ints(n):
+        for p in precisions:
+            ref = _bench_reference(dev, e, steps, p)  # once per grid and precision, before the solvers
+            for path in paths:
+                r = _bench_precision(dev, e, steps, p, graph, path, memory_gb, peak, graph_steps)
+                r.update(ref)
+                r["ratio_to_reference"] = r["grind_ns"] / r["reference_grind_ns"]
+                res["results"].append(r)
     if not table:
         for r in res["results"]:
             r.pop("memory_table_all", None)
