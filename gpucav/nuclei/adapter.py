@@ -94,8 +94,7 @@ class NucleiModule:
         cap = cfg.capacity or int(count + (1.1 * inj.rate * case.time.t_end + 8 if inj is not None else 0))
         cap += cfg.conversion.spare_slots if cfg.conversion is not None else 0
         real = wp.float64 if case.precision.value == "float64" else wp.float32
-        solver = AxisymmetricNucleiSolver if self.axisymmetric else NucleiSolver
-        self.solver = solver(cfg, self.liquid, self.ginfo, capacity=cap, real=real, device=dev)
+        self.solver = self.make_solver(cap, real, dev)
         for pos, R0, peq in seeds:
             if len(R0):
                 p_eq = np.full(len(R0), cfg.equilibrium_pressure) if peq is None else peq
@@ -113,6 +112,11 @@ class NucleiModule:
         self._last_dt = 0.0  # the flow step before the next sample (the fluid has just taken it)
         self._steps = 0  # nuclei steps taken (the step a BlowUp names; checkpointed)
         self.alpha_layer = math.nan  # report 'sound_speed': mean deposited void fraction between the probes at step 1
+
+    def make_solver(self, capacity: int, real, device: str):
+        """The solver that holds this module's nuclei (gpucav/nuclei/distributed.py: one MPI block's)."""
+        solver = AxisymmetricNucleiSolver if self.axisymmetric else NucleiSolver
+        return solver(self.cfg, self.liquid, self.ginfo, capacity=capacity, real=real, device=device)
 
     def _hand_placed(self):
         b = self.cfg.bubbles

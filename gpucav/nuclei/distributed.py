@@ -157,6 +157,7 @@ class DistributedNucleiSolver(NucleiSolver):
         rec["ident"] = (rec["ident"] + self.used).astype(rec["ident"].dtype)
         self.used += m
         self.take(rec)
+        self.migrate()  # the device's home cells decide (the host's floor agrees; this makes sure)
 
     def _take(self, name: str, where) -> wp.array:
         """Rows ``where`` (a device int32 array) of the per-nucleus array ``name``, on the device."""
@@ -402,20 +403,15 @@ class DistributedNucleiModule(NucleiModule):
                               "decomposed yet); run this case on one rank")
         if case.nuclei.conversion is not None:
             raise ConfigError("nuclei.conversion: not supported on several MPI ranks yet; run this case on one rank")
-        super().__init__(case, device)  # every rank: a one-rank solver holding every seeded nucleus
-        whole = self.solver
-        grid = Grid.from_axes(case.fluid.axes, case.fluid.geometry.value)
-        periodic = tuple(case.fluid.boundaries.kind(SIDES[2 * a]).value == "periodic" for a in range(grid.dim))
+        super().__init__(case, device)  # seeds through DistributedNucleiSolver.add: each rank keeps its own
+
+    def make_solver(self, capacity: int, real, device: str) -> "DistributedNucleiSolver":
+        """This rank's block of the fluid grid's decomposition (the fluid's, checked in couple) and its solver."""
+        grid = Grid.from_axes(self.case.fluid.axes, self.case.fluid.geometry.value)
+        periodic = tuple(self.case.fluid.boundaries.kind(SIDES[2 * a]).value == "periodic" for a in range(grid.dim))
         self.dec = Decomposition.create(grid, periodic)
-        s = DistributedNucleiSolver(self.cfg, self.liquid, self.ginfo, self.dec, capacity=whole.capacity,
-                                    real=whole.k.real, device=whole.device)
-        s.used = whole.used
-        s.take({name: getattr(whole, name).numpy()[: whole.used].copy() for name in MOVING})
-        s.migrate()  # the device's home cells decide ownership (the host's floor agrees; this makes sure)
-        self.solver = s
-        del whole
-        if self.cfg.two_way:  # as on one rank: the seeded nuclei are in the mixture from t = 0
-            s.deposit()
+        return DistributedNucleiSolver(self.cfg, self.liquid, self.ginfo, self.dec, capacity=capacity, real=real,
+                                       device=device)
 
     @property
     def root(self) -> bool:
