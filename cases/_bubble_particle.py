@@ -45,7 +45,7 @@ def bubble_particle_case(name: str, description: str, *, d: float, standoff: flo
         probes=ProbeConfig(wall_side="z_lo"))
     particles = ParticlesConfig(bodies=(BodyConfig(shape=Shape.CUBE, size=EDGE, density=2500.0,
                                                    position=(xc, 0.0, 0.5 * EDGE)),))
-    return Case(name=name, description=description, time=TimeConfig(t_end=t_end, cfl=0.4),
+    return Case(name=name, description=description, time=TimeConfig(t_end=t_end, cfl=0.3),
                 output=OutputConfig(samples=240, checkpoints=1, vtk_frames=0),
                 liquid=LiquidConfig(density=1000.0, sound_speed=1483.0, viscosity=0.0, surface_tension=0.0),
                 driving=DrivingPressure(kind=DriveKind.CONSTANT, p0=P_LIQUID), fluid=fluid, particles=particles)

@@ -103,7 +103,7 @@ def make_case(full3d: bool = False, cell: float = 2.8e-6, standoff: float = 25e-
         width=coating_w if coating_w > 0 else R0 + spacing, cells_across=max(2, int(round(coating_h / (4.0 / 3.0 * cell)))), bottom=Bottom.BONDED,
         side=Side.ABSORBING, material=CoatingMaterial(model=MaterialModel.JOHNSON_COOK, preset=Preset.POLYUREA),
         load=LoadConfig(source=LoadSource.FLUID, coupling=Coupling.TWO_WAY, reference_pressure=P_LIQUID))
-    case = Case(name="cleaning_demo", description=DESCRIPTION, time=TimeConfig(t_end=t_end, cfl=0.4),
+    case = Case(name="cleaning_demo", description=DESCRIPTION, time=TimeConfig(t_end=t_end, cfl=0.3 if full3d else 0.4),
                 output=OutputConfig(samples=280, vtk_frames=8, checkpoints=0),
                 liquid=LiquidConfig(density=1000.0, sound_speed=1483.0, viscosity=1.0e-3, surface_tension=0.0),
                 driving=DrivingPressure(kind=DriveKind.RAMP, p0=P_LIQUID, p1=p_rise, t0=t_rise, t1=t_rise + 0.5e-6), fluid=fluid, particles=particles,

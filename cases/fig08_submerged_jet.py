@@ -83,7 +83,7 @@ def make_case(standoff: float = 5.0, cells_per_d: int = 12, dim3: bool = False, 
                         report=Report.JET)
     t_end = t_flow * D / V0
     case = Case(name="fig08_submerged_jet", description=DESCRIPTION, precision=Precision(precision),
-                time=TimeConfig(t_end=t_end, cfl=0.4), output=OutputConfig(samples=240, checkpoints=2, vtk_frames=4),
+                time=TimeConfig(t_end=t_end, cfl=0.3 if dim3 else 0.4), output=OutputConfig(samples=240, checkpoints=2, vtk_frames=4),
                 liquid=LiquidConfig(density=RHO, viscosity=MU, vapor_pressure=P_VAPOUR),
                 driving=DrivingPressure(kind=DriveKind.CONSTANT, p0=ambient), fluid=fluid)
     return apply_overrides(case, overrides)

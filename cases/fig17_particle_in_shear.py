@@ -86,7 +86,7 @@ def make_case(re: float = 10.0, cells_per_edge: int = 6, dim3: bool = False, fre
     # once sends a pressure burst ~ rho c G a that rings on between the walls far longer than the run
     particles = ParticlesConfig(bodies=(body,), report=Report.SHEAR, coupling=CouplingConfig(ramp_time=1.0 / G))
     case = Case(name="fig17_particle_in_shear", description=DESCRIPTION,
-                time=TimeConfig(t_end=8.0 / G, cfl=0.4), output=OutputConfig(samples=160, checkpoints=1, vtk_frames=4),
+                time=TimeConfig(t_end=8.0 / G, cfl=0.3 if dim3 else 0.4), output=OutputConfig(samples=160, checkpoints=1, vtk_frames=4),
                 liquid=LiquidConfig(density=RHO, sound_speed=c, viscosity=MU, surface_tension=0.0),
                 driving=DrivingPressure(kind=DriveKind.CONSTANT, p0=P0), fluid=fluid, particles=particles)
     return apply_overrides(case, overrides)

@@ -59,7 +59,7 @@ def make_case(dx: float = 3.5e-6, cells: int = 12, R0: float = 3.2e-6, p0: float
         include_vapor=False, include_surface_tension=False, include_viscosity=False,
         conversion=ConversionConfig(up_radius=float(up), down_radius=float(down)))
     case = Case(name="nuclei_conversion", description=DESCRIPTION,
-                time=TimeConfig(t_end=float(t_end), cfl=0.4),
+                time=TimeConfig(t_end=float(t_end), cfl=0.3),
                 output=OutputConfig(samples=60, checkpoints=0, plots=False),
                 liquid=LiquidConfig(density=1000.0, sound_speed=1483.0, viscosity=0.0, surface_tension=0.0),
                 driving=DrivingPressure(kind=DriveKind.SINE_SQUARED, p0=float(p0), amplitude=-float(dip), t0=0.0,

@@ -67,7 +67,7 @@ def make_case(void_fraction: float = 1e-3, tau: float = 20e-6, cells_per_pulse: 
                           max_stencil=int(width_cells), report=NucleiReport.SOUND_SPEED)
     t_end = BUFFER * dx / C_WATER + (x_p1 - x_layer) / c + 1.4 * tau
     case = Case(name="nuclei_sound_speed", description=DESCRIPTION,
-                time=TimeConfig(t_end=t_end, cfl=0.4), output=OutputConfig(samples=600, checkpoints=0, plots=False),
+                time=TimeConfig(t_end=t_end, cfl=0.3), output=OutputConfig(samples=600, checkpoints=0, plots=False),
                 liquid=lq, driving=DrivingPressure(kind=DriveKind.SINE_SQUARED, p0=P0, amplitude=float(amplitude),
                                                    t0=0.0, t1=tau),
                 fluid=fluid, nuclei=nuclei)

@@ -34,7 +34,7 @@ def build(name: str, description: str, geometry: Geometry, axes, boundaries: Bou
                                    p_gas0=P_GAS, polytropic_k=1.4, include_vapor=False,
                                    include_surface_tension=False, include_viscosity=False)
     case = Case(name=name, description=description,
-                time=TimeConfig(t_end=1.8e-6, cfl=0.4), output=OutputConfig(samples=200, checkpoints=1),
+                time=TimeConfig(t_end=1.8e-6, cfl=0.3 if geometry is Geometry.THREE_D else 0.4), output=OutputConfig(samples=200, checkpoints=1),
                 liquid=LiquidConfig(density=RHO_L, sound_speed=C_L, viscosity=0.0, surface_tension=0.0),
                 driving=DrivingPressure(kind=DriveKind.CONSTANT, p0=P_LIQUID), bubble=bubble, fluid=fluid)
     return apply_overrides(case, overrides)

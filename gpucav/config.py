@@ -29,8 +29,22 @@ from .particles.options import check_case as check_particles
 from .nuclei.options import NucleiConfig
 from .nuclei.options import check_case as check_nuclei
 
+
+def check_time_step(case) -> list[str]:
+    """time.cfl against the fluid grid's dimension: the update is unsplit, so the Courant numbers of the axes add
+    (eq. 22 takes dt = cfl dx_min / (|u| + c)) and dim x cfl must stay <= 1 (MUSCL + SSP-RK2/RK3, the linear
+    stability bound of its upwind part).  In 3D at cfl 0.4 (sum 1.2) an odd-even (pi, pi, pi) mode grew ~1.26x
+    per step over a whole 12^3 grid once the step sat at the limit (nuclei_single_bubble at dx = 2 R_max)."""
+    fl = getattr(case, "fluid", None)
+    if fl is None or fl.dim * case.time.cfl <= 1.0 + 1e-12:
+        return []
+    return [f"time.cfl: {case.time.cfl:g} is too large for a {fl.dim}D fluid grid: the unsplit update adds the "
+            f"axes' Courant numbers, so {fl.dim} x cfl must stay <= 1 (use time.cfl <= {1.0 / fl.dim:.2f})"]
+
+
 #: each module's cross-section checks (in its options.py), run by Case.validate once every section is valid
-CROSS_SECTION_CHECKS = (check_fluid, check_events, check_bem, check_coating, check_nuclei, check_particles)
+CROSS_SECTION_CHECKS = (check_time_step, check_fluid, check_events, check_bem, check_coating, check_nuclei,
+                        check_particles)
 
 
 class Precision(str, enum.Enum):

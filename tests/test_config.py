@@ -48,3 +48,17 @@ def test_overrides_are_type_checked():
         apply_overrides(case, {"bubble.R0": "big"})
     with pytest.raises(ConfigError, match="did you mean 'polytropic_k'"):
         apply_overrides(case, {"bubble.polytropic": "1.2"})
+
+
+def test_cfl_is_bounded_by_the_dimension():
+    # The unsplit update adds the axes' Courant numbers: dim x cfl <= 1 is checked, naming time.cfl.  3D at
+    # 0.4 (sum 1.2, the odd-even blow-up seen in nuclei_single_bubble) is refused; 0.3 (0.9) is fine; 2D at
+    # 0.5 (sum 1.0) passes and 0.6 does not; a case without a fluid grid keeps the field's own range.
+    c3 = build("rayleigh_collapse_compressible_3d", {}, {})
+    assert c3.time.cfl == 0.3 and c3.validate() == []
+    bad = apply_overrides(c3, {"time.cfl": "0.4"}).validate()
+    assert len(bad) == 1 and bad[0].startswith("time.cfl: 0.4") and "3 x cfl" in bad[0]
+    c2 = build("rayleigh_collapse_compressible", {}, {})
+    assert apply_overrides(c2, {"time.cfl": "0.5"}).validate() == []
+    assert apply_overrides(c2, {"time.cfl": "0.6"}).validate()[0].startswith("time.cfl: 0.6")
+    assert apply_overrides(build("rayleigh_collapse", {}, {}), {"time.cfl": "0.9"}).validate() == []

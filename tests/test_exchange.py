@@ -54,7 +54,7 @@ def _case(kind: str) -> Case:
     coating = CoatingConfig(geometry=cgeo, thickness=10e-6, width=40e-6, cells_across=3, bottom=Bottom.BONDED,
                             side=Side.ABSORBING, material=CoatingMaterial(preset=Preset.POLYUREA),
                             load=LoadConfig(source=LoadSource.FLUID, coupling=Coupling.TWO_WAY, reference_pressure=P0))
-    return Case(name="exchange_test", time=TimeConfig(t_end=1e-9),
+    return Case(name="exchange_test", time=TimeConfig(t_end=1e-9, cfl=0.3),
                 output=OutputConfig(samples=2, vtk_frames=0, checkpoints=0, plots=False),
                 driving=DrivingPressure(p0=P0, p1=P0), fluid=fluid, coating=coating)
 

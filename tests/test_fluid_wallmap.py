@@ -21,7 +21,7 @@ def test_3d_wall_map_axes_follow_coords():
                       initial=InitialConfig(background=RegionState(0, 1e5, None, (0, 0, 0)),
                                             bubbles=(Ellipsoid((0.7 * L, 0, 0), (0.5 * L, 3 * L, 0.6 * L),
                                                                RegionState(1, 5e6, 60.0, (0, 0, 0))),)))
-    case = Case(fluid=cfg, time=TimeConfig(t_end=2e-8), output=OutputConfig(samples=2, checkpoints=0, plots=False))
+    case = Case(fluid=cfg, time=TimeConfig(t_end=2e-8, cfl=0.3), output=OutputConfig(samples=2, checkpoints=0, plots=False))
     sim = build_simulation(case.checked(), select("cpu"))
     sim.advance()
     load = sim.fluid.wall_pressure()

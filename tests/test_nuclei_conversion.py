@@ -39,7 +39,7 @@ def make_sim(bubbles, n=10, sides=(SYM, FF, SYM, FF, SYM, FF), conversion=None, 
     nuclei = NucleiConfig(bubbles=tuple(Nucleus(position=p, R0=r, equilibrium_pressure=P0) for p, r in bubbles),
                           move=False, gravity=(0.0, 0.0, 0.0), include_vapor=False, include_surface_tension=False,
                           include_viscosity=False, conversion=conversion or ConversionConfig())
-    case = Case(name="t", time=TimeConfig(t_end=t_end, cfl=0.4), output=OutputConfig(samples=2, checkpoints=0, plots=False),
+    case = Case(name="t", time=TimeConfig(t_end=t_end, cfl=0.3), output=OutputConfig(samples=2, checkpoints=0, plots=False),
                 liquid=LiquidConfig(density=1000.0, sound_speed=1483.0, viscosity=0.0, surface_tension=0.0),
                 driving=DrivingPressure(kind=DriveKind.CONSTANT, p0=P0), fluid=fluid, nuclei=nuclei).checked()
     sim = build_simulation(case, select(device))
