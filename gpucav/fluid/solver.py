@@ -1,11 +1,11 @@
 """FluidSolver: SSP-RK time stepping of the six-equation pressure-relaxation model on a Grid.
 
-One SSP-RK stage, split path (the default on CUDA): ghost cells of the primitives -> one face-flux
+One SSP-RK stage, split path (the default): ghost cells of the primitives -> one face-flux
 launch per axis (each face evaluated once, stored) -> optional extra right-hand side (viscous
 stresses, the external-source hook) -> one update launch that sums the divergence with the
 non-conservative and axisymmetric terms, forms the stage, relaxes every cell to one pressure
-(kernels/fluid/relax.py) and writes the new state and its primitives.  Fused path (the default on
-the CPU, no viscosity or source): primitives -> ghost cells -> one launch doing all of it with each
+(kernels/fluid/relax.py) and writes the new state and its primitives.  Fused path (set_path('fused'), no
+viscosity or source): primitives -> ghost cells -> one launch doing all of it with each
 face evaluated by both neighbours.  All choices (Riemann solver, limiter, scheme) are resolved to
 integers once, here; the hot kernels are compiled per (material count, dimension).
 
@@ -128,10 +128,12 @@ class FluidSolver:
         # adds into rhs once per RK stage (split path; setting it turns the fused path off)
         self.source: SourceHook | None = None
         # one fused launch per stage (fluxes + combination + relaxation) unless viscosity or a source needs
-        # the extra RHS (same result to round-off).  Default: fused on the CPU (less memory traffic),
-        # split on CUDA, where the fused kernel's per-cell recomputation of the face fluxes made a
-        # 256^3 two-material step ~2x slower (gpucav bench fluid on an H200 and an H100, 2026-12-14).
-        self.use_fused = not wp.get_device(dev).is_cuda
+        # the extra RHS (bitwise the same result as split on the CPU).  Default: split everywhere.  On CUDA the
+        # fused kernel's per-cell recomputation of the face fluxes made a 256^3 two-material step ~2x slower
+        # (gpucav bench fluid on an H200 and an H100, 2026-12-14); on this project's CPU (Warp's CPU backend,
+        # 2026-12-17, float64) split took 36 / 186 ms a step against fused 103 / 272 ms on r-z 128^2 / 3D 32^3,
+        # and the same within 3 % on 24^2 / 200 cells.
+        self.use_fused = False
         #: which split path (bench fluid times them): 'split' (one face-flux array per axis), 'split_lean' (one
         #: face-flux array shared by the axes plus the summed right-hand side: NV + 1 + NV values per cell instead
         #: of D (NV + 1)) or 'split_x' (stored x-face fluxes only, the other axes evaluated in the update by both
