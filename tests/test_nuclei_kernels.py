@@ -95,3 +95,19 @@ def test_sampling_inverts_deposit_weights_on_uniform_field():
     p = s.p_new.numpy()[:20]  # sample(dt = 0): the lagged self-correction has not started, p_enc = the average
     assert np.max(np.abs(p - 2.5e5)) < 1e-12 * 2.5e5
     assert np.abs(s.u_s.numpy()[:20]).max() == 0.0
+
+
+def test_nucleus_added_after_the_sample_sees_its_equilibrium_pressure():
+    # Inflow injection adds nuclei between the fluid sample and the nuclei step.  Until its first sample a new
+    # nucleus must see its equilibrium pressure (p_old = p_new = p_eq) and move with the liquid (u_s = its own
+    # velocity), not p_enc = 0 and a still liquid; the nuclei sampled before keep their samples.
+    n = 6
+    g = GridInfo((0, 0, 0), (0.06, 0.06, 0.06), (n, n, n), (2, 2, 2), (0,) * 6)
+    s = NucleiSolver(NucleiConfig(two_way=False), WATER, g, capacity=3)
+    s.add(np.array([[0.03, 0.03, 0.03]]), np.array([10e-6]), np.zeros((1, 3)), np.array([1e5]))
+    s.sample(_still_water(n, p=2e5), 1)
+    s.add(np.array([[0.01, 0.02, 0.03], [0.04, 0.02, 0.03]]), np.array([5e-6, 6e-6]),
+          np.array([[0.0, 0.0, 3.0], [0.0, 0.0, 3.0]]), np.array([1.5e6, 1.5e6]))
+    for arr in (s.p_new.numpy(), s.p_old.numpy()):
+        assert np.array_equal(arr[1:], [1.5e6, 1.5e6]) and abs(arr[0] / 2e5 - 1) < 1e-12  # the sampled one kept
+    assert np.array_equal(s.u_s.numpy()[1:], [[0.0, 0.0, 3.0]] * 2) and np.array_equal(s.u_s.numpy()[0], [0.0, 0.0, 0.0])

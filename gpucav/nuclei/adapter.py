@@ -165,7 +165,8 @@ class NucleiModule:
             bad = int(np.flatnonzero(~(np.isfinite(R) & (R > 0)))[0])
             x = s.pos.numpy()[bad]
             g = self.ginfo
-            cell = tuple(int(np.clip((x[a] - g.lo[a]) // g.dx[a], 0, g.cells[a] - 1)) for a in range(3))
+            cell = (tuple(int(np.clip((x[a] - g.lo[a]) // g.dx[a], 0, g.cells[a] - 1)) for a in range(3))
+                    if np.all(np.isfinite(x)) else f"unknown (position {tuple(float(v) for v in x)})")
             raise BlowUp("nuclei", self._steps, t + dt, f"nucleus {bad} in cell (i, j, k) = {cell}",
                           f"{s.broken} nuclei with a non-finite or non-positive radius (R = {R[bad]!r}, "
                           f"p_enc = {float(s.p_new.numpy()[bad]):.4g} Pa)")

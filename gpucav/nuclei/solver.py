@@ -136,8 +136,23 @@ class NucleiSolver:
         h["pos"][sl], h["vel"][sl], h["R"][sl], h["Rd"][sl], h["Rdd"][sl] = pos, vel, R0, 0.0, 0.0
         h["R0"][sl], h["pg0"][sl], h["share"][sl], h["active"][sl] = R0, pg0, share, 1
         h["ident"][sl], h["onplane"][sl], h["hlast"][sl] = np.arange(self.used, self.used + m), onplane, 0.0
+        # a nucleus added between a sample and its step (inflow injection) has no sample yet: until the next one it
+        # sees its equilibrium pressure and moves with the liquid (no slip), instead of p_enc = 0 and u = 0
+        p_eq, vel = np.broadcast_to(np.asarray(p_eq, dtype=np.float64), (m,)), np.asarray(vel).reshape(m, 3)
+        h["p_old"][sl] = p_eq
+        if "p_new" in h:  # a host stand-in that carries the sampled arrays too (the MPI injection)
+            h["p_new"][sl], h["u_s"][sl] = p_eq, vel
+        else:
+            self._presample(sl, p_eq, vel)
         self.used += m
         self.load_host_state(h)
+
+    def _presample(self, sl: slice, p_eq: np.ndarray, vel: np.ndarray) -> None:
+        for name, val in (("p_new", p_eq), ("u_s", vel)):
+            arr = getattr(self, name)
+            a = arr.numpy().copy()
+            a[sl] = val
+            arr.assign(a)
 
     def host_state(self) -> dict[str, np.ndarray]:
         return {name: getattr(self, name).numpy().copy() for name in STATE_FIELDS}
