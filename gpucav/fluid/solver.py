@@ -110,6 +110,7 @@ class FluidSolver:
         self.dt_history = wp.zeros(16, dtype=wp.float64, device=dev)  # the dt of every step of one device-clock run
         self.last_dts: list[float] = []  # the dt of each step of the latest advance_on_clock
         self._graphs: dict = {}  # CUDA graphs of K device-clock steps, by (input array, spare array, K)
+        self._graph_refused = False  # a capture failed once: device-clock runs launch step by step
         self._bad = wp.zeros(3, dtype=wp.int32, device=dev)
         self.limiter = LIMITER_CODES[cfg.limiter]
         self.riemann = RIEMANN_CODES[cfg.riemann]
@@ -460,9 +461,9 @@ class FluidSolver:
                 self.acc
         if self.viscous or self.source is not None:
             self.rhs
-        if cuda and graph and k > 1:
-            key = (state.q.ptr, spare.q.ptr, k, tuple(after_key))
-            if key not in self._graphs:
+        key = (state.q.ptr, spare.q.ptr, k, tuple(after_key))
+        if cuda and graph and k > 1 and not self._graph_refused and key not in self._graphs:
+            try:  # nothing runs while a graph is captured, so a refused capture leaves the state as it was
                 with wp.ScopedCapture(device=self.device) as cap:
                     a, b = state, spare
                     for _ in range(k):
@@ -471,6 +472,11 @@ class FluidSolver:
                             after_step()
                         a, b = b, a
                 self._graphs[key] = cap.graph
+            except Exception as e:  # a driver / Warp that will not capture: the same steps as plain launches
+                self._graph_refused = True
+                log.warning("fluid: CUDA graph capture failed (%s: %s); running the device-clock steps as "
+                            "separate launches (set fluid.graph_steps=1 to skip the attempt)", type(e).__name__, e)
+        if cuda and graph and k > 1 and key in self._graphs:
             wp.capture_launch(self._graphs[key])
         else:
             a, b = state, spare
