@@ -6,7 +6,7 @@ from the bubble; n = 128 gives 16 cells across the cube, the issue's GPU resolut
 loop's steps, after an untimed warm-up step of each (compilation), device synchronised:
 
 * ``fluid``: the case without particles.  No body means no source hook: the fluid runs its own path
-  (fused on the CPU, split on CUDA), which is the issue's "no body: grind time within 5 %" requirement;
+  (split on the CPU and on CUDA), which is the issue's "no body: grind time within 5 %" requirement;
   ``no_body_hook_installed`` says whether a hook was found anyway (it must be False);
 * ``fluid_with_hook``: the same fluid step with the cube's Brinkman forcing installed (one extra launch per
   Runge-Kutta stage over every cell, the extra right-hand side array, and on the CPU the split path
