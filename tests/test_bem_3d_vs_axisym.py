@@ -90,6 +90,7 @@ def run_f4():
     return run_3d(4)
 
 
+@pytest.mark.slow  # ~3-6 min of the CI's 2 cores (the largest single item of `make test`); `make test-all` runs it
 def test_fig03_162_nodes_against_the_axisymmetric_reference(run_f4):
     """162 nodes vs the stored 129-node axisymmetric run. Measured: R_eq 0.5% of R_max at the table
     times, R_max 0.0%, impact time +0.1%, approach speed -11.6% (the jet tip needs more nodes; see the
