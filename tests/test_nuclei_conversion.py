@@ -77,13 +77,15 @@ def case_summary():
 
 @pytest.mark.slow
 def test_case_nuclei_conversion_cycle(case_summary):
-    """cases/nuclei_conversion.py: one conversion each way, gas mass to round-off at both (1e-14), no pressure
-    spike at the probe above 15 % of the driving amplitude (measured 10 %: the cubic-fit residual over +-2 r/c,
-    which also holds the collapse's own pressure wave at the down-conversion; far from conversions the same
-    measure gives 1e-4), R_eq at the up-conversion within 6 % of the ODE (measured 4.6 %: the nucleus' own
+    """cases/nuclei_conversion.py: up (0.199 us), down (0.75 us) and up again as the nucleus rebounds past
+    up_radius (at the 3D cfl 0.3; the cfl 0.4 runs, which carried an odd-even oscillation, stayed below it),
+    gas mass to round-off at every conversion (1e-14), no pressure spike at the probe above 15 % of the driving
+    amplitude (measured 2.6 %; 10 % at cfl 0.4: the cubic-fit residual over +-2 r/c, which also holds the
+    collapse's own pressure wave at the down-conversion; far from conversions the same measure gives 1e-4),
+    R_eq at the up-conversion within 6 % of the ODE (measured -0.25 %; 4.6 % at cfl 0.4: the nucleus' own
     error there, the conversion keeps R to round-off)."""
     s = case_summary
-    assert s["conversions_up"] == 1 and s["conversions_down"] == 1
+    assert s["conversions_up"] == 2 and s["conversions_down"] == 1
     assert s["gas_mass_error"] < 1e-14
     assert s["pressure_spike"] < 0.15
     assert abs(s["R_eq_error_at_up"]) < 0.06
