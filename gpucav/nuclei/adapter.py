@@ -161,14 +161,16 @@ class NucleiModule:
         self._steps += 1
         if self.solver.broken:  # stop with where and when (the runner writes the blow-up checkpoint)
             s = self.solver
-            R = s.R.numpy()[: s.used]
-            bad = int(np.flatnonzero(~(np.isfinite(R) & (R > 0)))[0])
+            R, Rd = s.R.numpy()[: s.used], s.Rd.numpy()[: s.used]
+            # the kernel's test (step_nuclei): R non-finite or <= 0, or R' non-finite
+            found = np.flatnonzero((s.active.numpy()[: s.used] != 0) & ~(np.isfinite(R) & (R > 0) & np.isfinite(Rd)))
+            bad = int(found[0]) if len(found) else 0  # never empty: the kernel counted these very values
             x = s.pos.numpy()[bad]
             g = self.ginfo
             cell = (tuple(int(np.clip((x[a] - g.lo[a]) // g.dx[a], 0, g.cells[a] - 1)) for a in range(3))
                     if np.all(np.isfinite(x)) else f"unknown (position {tuple(float(v) for v in x)})")
             raise BlowUp("nuclei", self._steps, t + dt, f"nucleus {bad} in cell (i, j, k) = {cell}",
-                          f"{s.broken} nuclei with a non-finite or non-positive radius (R = {R[bad]!r}, "
+                          f"{s.broken} nuclei with a non-finite or non-positive radius or wall speed (R = {R[bad]!r}, R' = {Rd[bad]!r}, "
                           f"p_enc = {float(s.p_new.numpy()[bad]):.4g} Pa)")
 
     def deposit(self, fluid=None) -> None:
