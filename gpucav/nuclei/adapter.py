@@ -67,6 +67,20 @@ def seed_region(region, rng: np.random.Generator) -> tuple[np.ndarray, np.ndarra
     return pos, draw_radii(region.size, len(pos), rng)
 
 
+def broken_nucleus(s, g, count: int) -> tuple[str, str]:
+    """(where, what) of the first broken nucleus of solver ``s`` (or a view shaped like one) on grid ``g``, by the
+    kernel's own test (step_nuclei: active, and R non-finite or <= 0, or R' non-finite)."""
+    R, Rd = s.R.numpy()[: s.used], s.Rd.numpy()[: s.used]
+    found = np.flatnonzero((s.active.numpy()[: s.used] != 0) & ~(np.isfinite(R) & (R > 0) & np.isfinite(Rd)))
+    bad = int(found[0]) if len(found) else 0  # never empty: the kernel counted these very values
+    x = s.pos.numpy()[bad]
+    cell = (tuple(int(np.clip((x[a] - g.lo[a]) // g.dx[a], 0, g.cells[a] - 1)) for a in range(3))
+            if np.all(np.isfinite(x)) else f"unknown (position {tuple(float(v) for v in x)})")
+    return (f"nucleus {bad} in cell (i, j, k) = {cell}",
+            f"{count} nuclei with a non-finite or non-positive radius or wall speed (R = {R[bad]!r}, "
+            f"R' = {Rd[bad]!r}, p_enc = {float(s.p_new.numpy()[bad]):.4g} Pa)")
+
+
 class NucleiModule:
     """Adapter around NucleiSolver; ``sample(fluid)`` / ``step`` / ``deposit(fluid)`` in the loop's order."""
 
@@ -160,18 +174,7 @@ class NucleiModule:
         self.removed += gone
         self._steps += 1
         if self.solver.broken:  # stop with where and when (the runner writes the blow-up checkpoint)
-            s = self.solver
-            R, Rd = s.R.numpy()[: s.used], s.Rd.numpy()[: s.used]
-            # the kernel's test (step_nuclei): R non-finite or <= 0, or R' non-finite
-            found = np.flatnonzero((s.active.numpy()[: s.used] != 0) & ~(np.isfinite(R) & (R > 0) & np.isfinite(Rd)))
-            bad = int(found[0]) if len(found) else 0  # never empty: the kernel counted these very values
-            x = s.pos.numpy()[bad]
-            g = self.ginfo
-            cell = (tuple(int(np.clip((x[a] - g.lo[a]) // g.dx[a], 0, g.cells[a] - 1)) for a in range(3))
-                    if np.all(np.isfinite(x)) else f"unknown (position {tuple(float(v) for v in x)})")
-            raise BlowUp("nuclei", self._steps, t + dt, f"nucleus {bad} in cell (i, j, k) = {cell}",
-                          f"{s.broken} nuclei with a non-finite or non-positive radius or wall speed (R = {R[bad]!r}, R' = {Rd[bad]!r}, "
-                          f"p_enc = {float(s.p_new.numpy()[bad]):.4g} Pa)")
+            raise BlowUp("nuclei", self._steps, t + dt, *broken_nucleus(self.solver, self.ginfo, self.solver.broken))
 
     def deposit(self, fluid=None) -> None:
         if self.cfg.two_way:

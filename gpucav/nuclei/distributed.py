@@ -45,7 +45,7 @@ from ..kernels.nuclei.blocks import block_kernels_for
 from ..parallel import Decomposition
 from ..parallel.lagrange import CellOwners, box_slices, exchange, gather_wide, inside, intersect, reach_box
 from ..schema import ConfigError
-from .adapter import SIDES, NucleiModule
+from .adapter import SIDES, NucleiModule, broken_nucleus
 from .options import NucleiReport
 from .solver import STATE_FIELDS, GridInfo, NucleiSolver
 
@@ -253,7 +253,7 @@ class DistributedNucleiSolver(NucleiSolver):
     def sample(self, w, nmat: int, dt: float = 0.0) -> None:
         """NucleiSolver.sample for this block's nuclei, from the wide (p, u, alpha) array (collective)."""
         self.prepare()
-        k, c = self.k, self.cfg
+        c = self.cfg
         wide, box = self._wide(w, nmat, self.global_reach() + 1)
         wide = wp.array(wide, dtype=wp.float64, device=self.device)
         off = wp.vec3i(*(-box[0][a] for a in range(3)))
@@ -261,13 +261,7 @@ class DistributedNucleiSolver(NucleiSolver):
                   inputs=[wide, self.pos, self.active, self.sigma, self.home, self.znorm, self._lo, self._dx, self._n,
                           off, int(c.max_stencil)],
                   outputs=[self.p_new, self.u_s, self.gp_s, self.om_s, self.a_s])
-        wp.launch(k.correct_pressure, dim=self.capacity, device=self.device,
-                  inputs=[self.p_new, self.R, self.Rd, self.Rdd, self.sigma, self.active, float(self.liquid.rho),
-                          float(self.liquid.c), float(dt), float(c.correction_lag), int(c.self_correction and c.two_way)],
-                  outputs=[self.pself])
-        if not self.sampled:
-            wp.copy(self.p_old, self.p_new)
-            self.sampled = True
+        self._correct_sample(dt)
 
     def step(self, t: float, dt: float) -> None:
         super().step(t, dt)
@@ -468,21 +462,7 @@ class DistributedNucleiModule(NucleiModule):
         super().step(t, dt)
         broken = self.solver.broken_total
         if broken:  # every rank raises the same BlowUp (the runner writes blowup.h5 collectively)
-            def where():
-                s = self.solver
-                R, Rd = s.R.numpy()[: s.used], s.Rd.numpy()[: s.used]
-                # the kernel's test (step_nuclei): R non-finite or <= 0, or R' non-finite
-                found = np.flatnonzero((s.active.numpy()[: s.used] != 0) & ~(np.isfinite(R) & (R > 0) & np.isfinite(Rd)))
-                bad = int(found[0]) if len(found) else 0  # never empty: the kernel counted these very values
-                x = s.pos.numpy()[bad]
-                g = self.ginfo
-                cell = (tuple(int(np.clip((x[a] - g.lo[a]) // g.dx[a], 0, g.cells[a] - 1)) for a in range(3))
-                        if np.all(np.isfinite(x)) else f"unknown (position {tuple(float(v) for v in x)})")
-                return (f"nucleus {bad} in cell (i, j, k) = {cell}",
-                        f"{broken} nuclei with a non-finite or non-positive radius or wall speed (R = {R[bad]!r}, R' = {Rd[bad]!r}, "
-                        f"p_enc = {float(s.p_new.numpy()[bad]):.4g} Pa)")
-
-            at, what = self._on_root(where)
+            at, what = self._on_root(lambda: broken_nucleus(self.solver, self.ginfo, broken))
             raise BlowUp("nuclei", self._steps, t + dt, at, what)
 
     def deposit(self, fluid=None) -> None:

@@ -182,7 +182,13 @@ class NucleiSolver:
                   inputs=[w, self.field, self.pos, self.active, self.sigma, self.home, self.znorm, 2 * nmat + 3,
                           2 * nmat, self._lo, self._dx, self._n, self._h, int(c.max_stencil)],
                   outputs=[self.p_new, self.u_s, self.gp_s, self.om_s, self.a_s])
-        wp.launch(k.correct_pressure, dim=self.capacity, device=self.device,
+        self._correct_sample(dt)
+
+    def _correct_sample(self, dt: float) -> None:
+        """After a sample: the self-influence correction of p_enc (relaxing over the flow step dt), and on the
+        first sample p_old = p_new."""
+        c = self.cfg
+        wp.launch(self.k.correct_pressure, dim=self.capacity, device=self.device,
                   inputs=[self.p_new, self.R, self.Rd, self.Rdd, self.sigma, self.active, float(self.liquid.rho),
                           float(self.liquid.c), float(dt), float(c.correction_lag), int(c.self_correction and c.two_way)],
                   outputs=[self.pself])
