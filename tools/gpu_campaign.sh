@@ -9,7 +9,7 @@ export PYTHONUNBUFFERED=1
 T0=$(date +%s); BUDGET=${BUDGET:-570}
 python3 -c "import gpucav" 2>/dev/null || python3 -m pip install -q --no-deps --no-build-isolation -e . > "$OUT/pip.log" 2>&1 || tail -5 "$OUT/pip.log"
 python3 -c "import gpucav.kernels" 2>/dev/null || { ln -sfn ../kernels gpucav/kernels; ln -sfn ../cases gpucav/case_files; }
-echo "commit $(git rev-parse --short HEAD 2>/dev/null || cat COMMIT 2>/dev/null)"
+echo "commit $(cat COMMIT 2>/dev/null || git rev-parse --short HEAD 2>/dev/null)"  # COMMIT: a snapshot's
 nvidia-smi --query-gpu=name,memory.total,driver_version --format=csv,noheader
 step() {  # step NAME LIMIT cmd...
   local name=$1 lim=$2; shift 2
