@@ -34,11 +34,20 @@ B)
   TAIL=10 step bench_nuclei 200 $G bench nuclei --device cuda --arg n=256 --arg "nuclei=[10000,100000,1000000,10000000]" --json "$OUT/bench_nuclei.json"
   ;;
 C)
+  TAIL=10 step conv_fine 150 $G run nuclei_conversion --device cuda --no-progress --out /tmp/runs/conv_fine --param dx=0.875e-6 --param cells=48 --param up=3 --param down=3
   TAIL=14 step gpu_particles 200 $PT tests/test_particles_coupling.py tests/test_particles_oneill.py tests/test_exchange.py
   TAIL=8 step bench_particles 120 $G bench particles --device cuda --json "$OUT/bench_particles.json"
   TAIL=8 step bench_coupled 120 $G bench coupled --device cuda --json "$OUT/bench_coupled.json"
   TAIL=8 step demo 150 $G run cleaning_demo --device cuda --no-progress --out /tmp/runs/demo
   ;;
+D)  # long validation runs (issues 13, 14, 17); each keeps its summary under /tmp/runs
+  TAIL=10 step fig07_study 280 python3 tools/fig07_grid_study.py --cells 128 256 --device cuda --state tests/data/fig07_bem_handoff_nodes.npz --out /tmp/runs/fig07_study
+  TAIL=8 step fig18_96 150 $G run fig18_bubble_pressure_field --device cuda --no-progress --out /tmp/runs/fig18_96 --param cells=96
+  TAIL=8 step fig08_3d 250 $G run fig08_submerged_jet --device cuda --no-progress --out /tmp/runs/fig08_3d --param dim3=true --param cells_per_d=24 --param precision=float32
+  TAIL=8 step fig13_3d 280 $G run fig13_cavitating_jet --device cuda --no-progress --out /tmp/runs/fig13_3d --param dim3=true --param cells_per_d=12 --param half_width=6 --param host_density=1.2e12 --param sigma=0.2
+  ;;
 esac
+# every log and run summary in one file (the device returns at most 8 files)
+(cd /tmp && tar -czf "$OUT/camp_${1:-A}.tgz" $(cd /tmp; ls -d runs/*/summary.json runs/fig07_study/*.json runs/*/*.png 2>/dev/null) -C "$OUT" $(cd "$OUT"; ls *.log *.json 2>/dev/null)) 2>/dev/null
 echo "campaign ${1:-A} done in $(( $(date +%s) - T0 )) s"
 exit 0
