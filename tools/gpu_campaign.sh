@@ -33,7 +33,8 @@ B)
   TAIL=14 step gpu_nuclei 200 $PT tests/test_nuclei_coupled.py tests/test_nuclei_conversion.py
   TAIL=10 step bench_nuclei 200 $G bench nuclei --device cuda --arg n=256 --arg "nuclei=[10000,100000,1000000,10000000]" --json "$OUT/bench_nuclei.json"
   ;;
-C)
+C)  # carry .gpu/mpi for the MPI step
+  TAIL=16 step mpi_gpu 160 bash tools/mpi_nuclei_gpu.sh
   TAIL=10 step conv_fine 150 $G run nuclei_conversion --device cuda --no-progress --out /tmp/runs/conv_fine --param dx=0.875e-6 --param cells=48 --param up=3 --param down=3
   TAIL=14 step gpu_particles 200 $PT tests/test_particles_coupling.py tests/test_particles_oneill.py tests/test_exchange.py
   TAIL=8 step bench_particles 120 $G bench particles --device cuda --json "$OUT/bench_particles.json"
