@@ -20,7 +20,7 @@ step() {  # step NAME LIMIT cmd...
   echo "rc=$rc $(( $(date +%s) - t0 )) s"; tail -n "${TAIL:-20}" "$OUT/$name.log" | cut -c1-300
 }
 G="python3 -m gpucav.cli"
-PT="python3 -m pytest -q -m gpu -p no:cacheprovider -x --tb=short"
+PT="python3 -m pytest -q -m gpu -p no:cacheprovider --maxfail=4 --tb=short -rf"
 case ${1:-A} in
 A)
   TAIL=14 step par_coating 200 $PT tests/test_gpu_parity_coating.py
