@@ -1,5 +1,7 @@
 """Gaussian kernel weights, sampling of the fluid at the nuclei, deterministic deposit, fluid sources."""
 
+from typing import Any
+
 import warp as wp
 
 f64 = wp.float64
@@ -93,20 +95,20 @@ def build(real, ns) -> None:
         wp.atomic_max(rate, 0, wp.abs(Rd[b]) / R[b])
 
     @wp.func(module=M)
-    def wval(w: wp.array4d(dtype=real), v: int, i: int, j: int, k: int, h: wp.vec3i):
+    def wval(w: wp.array4d(dtype=Any), v: int, i: int, j: int, k: int, h: wp.vec3i):
+        """w[v] at cell (k, j, i) + h, as float64 (w of the fluid's type, or the MPI block's float64 wide array)."""
         return f64(w[v, k + h[2], j + h[1], i + h[0]])
 
-    @wp.kernel(module=M, enable_backward=False)
-    def sample_fluid(w: wp.array4d(dtype=real), field: wp.array4d(dtype=f64), pos: wp.array(dtype=wp.vec3d),
-                     active: wp.array(dtype=wp.int32), sigma: wp.array(dtype=f64), home: wp.array(dtype=wp.vec3i),
-                     znorm: wp.array(dtype=wp.vec3d), ip: int, iu: int, lo: wp.vec3d, dx: wp.vec3d, n: wp.vec3i,
-                     h: wp.vec3i, smax: int,
-                     p_s: wp.array(dtype=f64), u_s: wp.array(dtype=wp.vec3d), gp_s: wp.array(dtype=wp.vec3d),
-                     om_s: wp.array(dtype=wp.vec3d), a_s: wp.array(dtype=f64)):
-        """Kernel-weighted averages over the bubble's stencil (folded at the faces): p, u, grad p (central
-        differences), vorticity, void fraction.  Normal components flip across a mirror; vorticity is a
-        pseudovector, so its component d flips with the mirrors of the other two axes."""
-        b = wp.tid()
+    @wp.func(module=M)
+    def sample_stencil(b: int, w: wp.array4d(dtype=Any), ip: int, iu: int, h: wp.vec3i, wa: wp.array4d(dtype=f64),
+                       ia: int, ha: wp.vec3i, pos: wp.array(dtype=wp.vec3d), active: wp.array(dtype=wp.int32),
+                       sigma: wp.array(dtype=f64), home: wp.array(dtype=wp.vec3i), znorm: wp.array(dtype=wp.vec3d),
+                       lo: wp.vec3d, dx: wp.vec3d, n: wp.vec3i, smax: int,
+                       p_s: wp.array(dtype=f64), u_s: wp.array(dtype=wp.vec3d), gp_s: wp.array(dtype=wp.vec3d),
+                       om_s: wp.array(dtype=wp.vec3d), a_s: wp.array(dtype=f64)):
+        """The sampling of bubble b (sample_fluid and the MPI block's sample_fluid_block, so that both compute it
+        term for term in the same order): p = w[ip], u = w[iu..iu+2] at the folded cell (k, j, i) + h, the void
+        fraction wa[ia] at (k, j, i) + ha; cell indices global (whole-grid lo, dx, n)."""
         if active[b] == 0:
             return
         x = pos[b]
@@ -134,7 +136,7 @@ def build(real, ns) -> None:
                     i = fold(ii, n[0])
                     s0 = fold_sign(ii, n[0])
                     p += e * wval(w, ip, i, j, k, h)
-                    al += e * field[0, k, j, i]
+                    al += e * wval(wa, ia, i, j, k, ha)
                     sg = wp.vec3d(s0, s1, s2)
                     for d in range(3):
                         u[d] = u[d] + e * sg[d] * wval(w, iu + d, i, j, k, h)
@@ -156,6 +158,19 @@ def build(real, ns) -> None:
         gp_s[b] = gp
         om_s[b] = om
         a_s[b] = al
+
+    @wp.kernel(module=M, enable_backward=False)
+    def sample_fluid(w: wp.array4d(dtype=real), field: wp.array4d(dtype=f64), pos: wp.array(dtype=wp.vec3d),
+                     active: wp.array(dtype=wp.int32), sigma: wp.array(dtype=f64), home: wp.array(dtype=wp.vec3i),
+                     znorm: wp.array(dtype=wp.vec3d), ip: int, iu: int, lo: wp.vec3d, dx: wp.vec3d, n: wp.vec3i,
+                     h: wp.vec3i, smax: int,
+                     p_s: wp.array(dtype=f64), u_s: wp.array(dtype=wp.vec3d), gp_s: wp.array(dtype=wp.vec3d),
+                     om_s: wp.array(dtype=wp.vec3d), a_s: wp.array(dtype=f64)):
+        """Kernel-weighted averages over the bubble's stencil (folded at the faces): p, u, grad p (central
+        differences), vorticity, void fraction (the deposited field's row 0).  Normal components flip across a
+        mirror; vorticity is a pseudovector, so its component d flips with the mirrors of the other two axes."""
+        sample_stencil(wp.tid(), w, ip, iu, h, field, 0, wp.vec3i(0, 0, 0), pos, active, sigma, home, znorm, lo, dx,
+                       n, smax, p_s, u_s, gp_s, om_s, a_s)
 
     @wp.kernel(module=M, enable_backward=False)
     def cell_ranges(keys: wp.array(dtype=wp.int32), count: int, start: wp.array(dtype=wp.int32),
@@ -182,37 +197,42 @@ def build(real, ns) -> None:
             acc += gauss(m, lo, dx, x, sig)
         return acc
 
-    @wp.kernel(module=M, enable_backward=False)
-    def deposit_gather(order: wp.array(dtype=wp.int32), start: wp.array(dtype=wp.int32),
-                       end: wp.array(dtype=wp.int32), pos: wp.array(dtype=wp.vec3d), sigma: wp.array(dtype=f64),
-                       home: wp.array(dtype=wp.vec3i), znorm: wp.array(dtype=wp.vec3d),
-                       vol: wp.array(dtype=f64), vrate: wp.array(dtype=f64), force: wp.array(dtype=wp.vec3d),
-                       vacc: wp.array(dtype=f64), lo: wp.vec3d, dx: wp.vec3d, n: wp.vec3i, smax: int, reach: int,
-                       field: wp.array4d(dtype=f64)):
-        """field at cell c = sum over the bubbles homed within +-reach cells of c, in (cell, sorted index)
-        order, of (V, dV/dt, F, d^2V/dt^2, R) times the bubble's folded weight at c, over the cell volume.  A
-        fixed-order gather: no atomics, the result does not depend on thread scheduling."""
-        k, j, i = wp.tid()
+    @wp.func(module=M)
+    def gather_cell(k: int, j: int, i: int, blo: wp.vec3i, order: wp.array(dtype=wp.int32), by_order: int,
+                    start: wp.array(dtype=wp.int32), end: wp.array(dtype=wp.int32), elo: wp.vec3i, en: wp.vec3i,
+                    pos: wp.array(dtype=wp.vec3d), sigma: wp.array(dtype=f64), home: wp.array(dtype=wp.vec3i),
+                    znorm: wp.array(dtype=wp.vec3d), vol: wp.array(dtype=f64), vrate: wp.array(dtype=f64),
+                    force: wp.array(dtype=wp.vec3d), vacc: wp.array(dtype=f64), lo: wp.vec3d, dx: wp.vec3d,
+                    n: wp.vec3i, smax: int, reach: int, field: wp.array4d(dtype=f64)):
+        """The gather into field[:, k, j, i], the cell (k, j, i) + blo of the whole grid (deposit_gather and the
+        MPI block's deposit_gather_block, so that both compute it term for term in the same order): start[c]/end[c]
+        slice the nuclei homed in cell c of the box [elo, elo + en); the t-th is order[t] (by_order != 0) or t
+        (by_order = 0: the nuclei arrays are already in that order, order is not read)."""
+        gk = k + blo[2]
+        gj = j + blo[1]
+        gi = i + blo[0]
         cvol = dx[0] * dx[1] * dx[2]
         a = f64(0.0)
         ar = f64(0.0)
         aa = f64(0.0)
         rr = f64(0.0)
         fo = wp.vec3d(f64(0.0), f64(0.0), f64(0.0))
-        for kk in range(wp.max(k - reach, 0), wp.min(k + reach, n[2] - 1) + 1):
-            for jj in range(wp.max(j - reach, 0), wp.min(j + reach, n[1] - 1) + 1):
-                for ii in range(wp.max(i - reach, 0), wp.min(i + reach, n[0] - 1) + 1):
-                    c = (kk * n[1] + jj) * n[0] + ii
+        for kk in range(wp.max(gk - reach, 0), wp.min(gk + reach, n[2] - 1) + 1):
+            for jj in range(wp.max(gj - reach, 0), wp.min(gj + reach, n[1] - 1) + 1):
+                for ii in range(wp.max(gi - reach, 0), wp.min(gi + reach, n[0] - 1) + 1):
+                    c = ((kk - elo[2]) * en[1] + (jj - elo[1])) * en[0] + (ii - elo[0])
                     for t in range(start[c], end[c]):
-                        b = order[t]
+                        b = t
+                        if by_order != 0:
+                            b = order[t]
                         x = pos[b]
                         sig = sigma[b]
                         hb = home[b]
                         z = znorm[b]
-                        gx = axis_share(i, hb[0], half_width(sig, dx[0], smax), n[0], lo[0], dx[0], x[0], sig)
+                        gx = axis_share(gi, hb[0], half_width(sig, dx[0], smax), n[0], lo[0], dx[0], x[0], sig)
                         if gx > f64(0.0):
-                            gy = axis_share(j, hb[1], half_width(sig, dx[1], smax), n[1], lo[1], dx[1], x[1], sig)
-                            gz = axis_share(k, hb[2], half_width(sig, dx[2], smax), n[2], lo[2], dx[2], x[2], sig)
+                            gy = axis_share(gj, hb[1], half_width(sig, dx[1], smax), n[1], lo[1], dx[1], x[1], sig)
+                            gz = axis_share(gk, hb[2], half_width(sig, dx[2], smax), n[2], lo[2], dx[2], x[2], sig)
                             e = gx * gy * gz / (z[0] * z[1] * z[2]) / cvol
                             a += e * vol[b]
                             ar += e * vrate[b]
@@ -226,6 +246,21 @@ def build(real, ns) -> None:
         field[4, k, j, i] = fo[2]
         field[5, k, j, i] = aa
         field[6, k, j, i] = rr
+
+    @wp.kernel(module=M, enable_backward=False)
+    def deposit_gather(order: wp.array(dtype=wp.int32), start: wp.array(dtype=wp.int32),
+                       end: wp.array(dtype=wp.int32), pos: wp.array(dtype=wp.vec3d), sigma: wp.array(dtype=f64),
+                       home: wp.array(dtype=wp.vec3i), znorm: wp.array(dtype=wp.vec3d),
+                       vol: wp.array(dtype=f64), vrate: wp.array(dtype=f64), force: wp.array(dtype=wp.vec3d),
+                       vacc: wp.array(dtype=f64), lo: wp.vec3d, dx: wp.vec3d, n: wp.vec3i, smax: int, reach: int,
+                       field: wp.array4d(dtype=f64)):
+        """field at cell c = sum over the bubbles homed within +-reach cells of c, in (cell, sorted index)
+        order, of (V, dV/dt, F, d^2V/dt^2, R) times the bubble's folded weight at c, over the cell volume.  A
+        fixed-order gather: no atomics, the result does not depend on thread scheduling."""
+        k, j, i = wp.tid()
+        zero = wp.vec3i(0, 0, 0)
+        gather_cell(k, j, i, zero, order, 1, start, end, zero, n, pos, sigma, home, znorm, vol, vrate, force, vacc,
+                    lo, dx, n, smax, reach, field)
 
     @wp.kernel(module=M, enable_backward=False)
     def add_mixture_sources(q: wp.array4d(dtype=real), w: wp.array4d(dtype=real), field: wp.array4d(dtype=f64),
