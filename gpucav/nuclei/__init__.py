@@ -6,6 +6,6 @@
 """
 from __future__ import annotations
 
-from .options import BubbleSoundSpeed, ConversionConfig, InflowInjection, NucleiConfig, NucleiReport, Nucleus, SeedRegion, SizeConfig, SizeDistribution, StepLimit, check_case
+from .options import BubbleSoundSpeed, ConversionConfig, InflowInjection, NucleiConfig, NucleiReport, Nucleus, ReferenceField, SeedRegion, SizeConfig, SizeDistribution, StepLimit, check_case
 
-__all__ = ["BubbleSoundSpeed", "ConversionConfig", "NucleiConfig", "NucleiReport", "Nucleus", "SeedRegion", "InflowInjection", "SizeConfig", "SizeDistribution", "StepLimit", "check_case"]
+__all__ = ["BubbleSoundSpeed", "ConversionConfig", "NucleiConfig", "NucleiReport", "Nucleus", "ReferenceField", "SeedRegion", "InflowInjection", "SizeConfig", "SizeDistribution", "StepLimit", "check_case"]

@@ -13,7 +13,7 @@ from ..driving import driving_pressure, driving_pressure_rate
 from ..grid import Grid
 from ..materials import density_from_pressure
 from . import cloud_reference, conversion, reports
-from .options import NucleiConfig, NucleiReport, SizeConfig, SizeDistribution
+from .options import NucleiConfig, NucleiReport, ReferenceField, SizeConfig, SizeDistribution
 from .axisym import AxisymmetricNucleiSolver, RzGridInfo
 from .solver import STATE_FIELDS, GridInfo, LiquidProps, NucleiSolver
 
@@ -320,8 +320,9 @@ class NucleiModule:
         """Per radial shell of the cloud (``shells`` of equal thickness out to cloud_radius about cloud_center):
         nuclei count, mean time of the collapse (first minimum of R after its largest maximum), its spread,
         and the mean peak gas pressure p_g0 (R0 / R_min)^(3k) at that minimum; fraction collapsed; against the
-        isolated bubble (the ODE of reference_ode at p_enc = driving) of the mean R0, and (``*_interacting``, up to
-        1000 nuclei) against the same nuclei as interacting bubbles (interacting_reference).  Shell 0 is the
+        isolated bubble (the ODE of reference_ode at p_enc = the reference drive, reference_drive()) of the mean R0,
+        and (``*_interacting``, up to 1000 nuclei) against the same nuclei as interacting bubbles
+        (interacting_reference, each driven as nuclei.reference_field says).  Shell 0 is the
         centre."""
         s, cfg = self.solver, self.cfg
         n = s.used
@@ -354,19 +355,27 @@ class NucleiModule:
                     out[f"shell{k}_{key}_interacting"] = (float(inter[col][mi].mean()) if mi.any() else math.nan, unit)
         return out
 
+    def reference_drive(self):
+        """The p_inf(t) of the references: nuclei.reference_driving, else Case.driving (the far field's)."""
+        return self.case.driving if self.cfg.reference_driving is None else self.cfg.reference_driving
+
     def interacting_reference(self, pos, R0, pg0) -> dict[str, np.ndarray]:
         """The same nuclei as interacting spherical bubbles in an incompressible liquid (Keller-Miksis each, 1/r
-        coupling, mirror images in the grid's walls and symmetry planes) under the same driving, over the run."""
-        lq, cfg, drv, g = self.liquid, self.cfg, self.case.driving, self.ginfo
+        coupling, mirror images in the grid's walls and symmetry planes) under the reference drive, over the run."""
+        lq, cfg, g = self.liquid, self.cfg, self.ginfo
+        drv = self.reference_drive()
         mirrors = [(i // 2, (g.lo, g.hi)[i % 2][i // 2]) for i, code in enumerate(g.sides) if code in (1, 2)]
         L = cloud_reference.Liquid(lq.rho, lq.c, lq.mu, lq.sigma, lq.pv, cfg.polytropic_k)
-        return cloud_reference.interacting_cloud(pos, R0, pg0, L, lambda t: driving_pressure(drv, t),
-                                                 lambda t: driving_pressure_rate(drv, t), self.case.time.t_end,
-                                                 mirrors=mirrors)
+        p, dp = (lambda t: driving_pressure(drv, t)), (lambda t: driving_pressure_rate(drv, t))
+        if cfg.reference_field == ReferenceField.SPHERICAL_WAVE:  # each bubble: the incident wave at its distance
+            r = np.linalg.norm(np.asarray(pos, float) - np.asarray(cfg.cloud_center), axis=1)
+            p, dp = cloud_reference.spherical_wave_drive(p, dp, r, lq.c, self.case.time.t_end)
+        return cloud_reference.interacting_cloud(pos, R0, pg0, L, p, dp, self.case.time.t_end, mirrors=mirrors)
 
     def reference_ode(self, R0: float, pg0: float) -> tuple[float, float, float, float]:
-        """(t_Rmax, R_max, t_min, R_min) of gpucav.bubble's Keller-Herring/Miksis ODE at p_enc = driving(t)."""
-        lq, cfg, drv = self.liquid, self.cfg, self.case.driving
+        """(t_Rmax, R_max, t_min, R_min) of gpucav.bubble's Keller-Herring/Miksis ODE at p_enc = the reference drive."""
+        lq, cfg = self.liquid, self.cfg
+        drv = self.reference_drive()
         prm = BubbleParams(R0, pg0, cfg.polytropic_k, lq.pv, lq.sigma, lq.mu, lq.rho, lq.c, 1.0, 1.0, 1.0)
         t_end = self.case.time.t_end
 

@@ -67,10 +67,44 @@ def influence_matrix(pos: np.ndarray, mirrors: list[tuple[int, float]]) -> np.nd
     return M
 
 
+def spherical_wave_drive(p_ref: Callable[[float], float], dp_ref: Callable[[float], float], r, c: float,
+                         t_end: float, step: float = 1e-9) -> tuple[Callable, Callable]:
+    """Per-bubble far field (p, dp/dt) [Pa, Pa/s], as callables of t returning arrays (n,), of the spherically
+    symmetric incident wave whose value at the centre is p_ref(t): at distance r_i (linear acoustics, sound
+    speed c, the field regular at the centre)
+
+        p_i(t) = c / (2 r_i) int_{t - r_i/c}^{t + r_i/c} p_ref(s) ds,   p_i'(t) = c / (2 r_i) (p_ref(t + r_i/c) - p_ref(t - r_i/c)).
+
+    The integral is the cumulative trapezoid of p_ref on ``step`` over [-max r/c, t_end + max r/c] (for the sin^2
+    dip of cases/bubble_cloud_collapse.py at 1 ns: < 1 Pa); a bubble within 5 steps' travel of the centre
+    (r_i < 5 c step) takes p_ref itself (the window changes the dip by < (r/c)^2 p''/6, < 0.1 Pa there)."""
+    r = np.asarray(r, float).reshape(-1)
+    w = r / c
+    wmax = float(w.max()) if len(w) else 0.0
+    tf = np.arange(-wmax - 2 * step, t_end + wmax + 2 * step, step)
+    pf = np.array([float(p_ref(x)) for x in tf])
+    P = np.concatenate([[0.0], np.cumsum(0.5 * (pf[1:] + pf[:-1]) * step)])
+    near = w < 5 * step
+    ws = np.where(near, 1.0, w)
+
+    def p(t):
+        out = (np.interp(t + ws, tf, P) - np.interp(t - ws, tf, P)) / (2 * ws)
+        return np.where(near, float(p_ref(t)), out)
+
+    def dp(t):
+        out = (np.interp(t + ws, tf, pf) - np.interp(t - ws, tf, pf)) / (2 * ws)
+        return np.where(near, float(dp_ref(t)), out)
+
+    return p, dp
+
+
 def interacting_cloud(pos, R0, pg0, liquid: Liquid, p_inf: Callable[[float], float],
                       dp_inf: Callable[[float], float], t_end: float, *, mirrors=(), rtol: float = 1e-8,
                       max_step: float = 5e-9) -> dict[str, np.ndarray]:
     """Integrate the interacting bubbles from rest at R0 (gas pressure pg0 there) over [0, t_end].
+
+    ``p_inf`` / ``dp_inf``: the far-field pressure [Pa] and its rate [Pa/s] at t, one value for all bubbles or an
+    array (n,) of one per bubble (e.g. spherical_wave_drive's).
 
     Returns per bubble: ``t_max``/``R_max`` the largest maximum of R, ``t_min``/``R_min`` the first minimum
     after it (NaN if none: the same rule as the nuclei kernels' ext record), ``p_peak`` the gas pressure there
@@ -119,4 +153,4 @@ def interacting_cloud(pos, R0, pg0, liquid: Liquid, p_inf: Callable[[float], flo
     return out
 
 
-__all__ = ["Liquid", "image_operators", "influence_matrix", "interacting_cloud"]
+__all__ = ["Liquid", "image_operators", "influence_matrix", "interacting_cloud", "spherical_wave_drive"]

@@ -4,6 +4,7 @@ from __future__ import annotations
 import enum
 from dataclasses import dataclass, field
 
+from ..driving import DrivingPressure
 from ..schema import in_range, positive
 from .conversion_options import ConversionConfig, conversion_problems
 
@@ -38,6 +39,17 @@ class BubbleSoundSpeed(str, enum.Enum):
     # the local Wood mixture speed of the other nuclei's sampled void (the paper's c_m): for one-way runs or runs
     # that stay in compression
     MIXTURE = "mixture"
+
+
+class ReferenceField(str, enum.Enum):
+    """The far-field pressure each bubble of the interacting-bubble reference (report 'cloud') is driven by."""
+
+    UNIFORM = "uniform"  # the reference drive p_ref(t) itself, the same at every bubble (an incompressible far field)
+    # the incident field of the spherically symmetric wave about cloud_center whose centre value is p_ref(t): at
+    # distance r, p(r, t) = c / (2 r) int_{t - r/c}^{t + r/c} p_ref(s) ds (c the liquid's; linear acoustics, the
+    # field regular at the centre).  What a compressible grid driven to p_ref at the centre has at the bubbles
+    # before they act (cases/bubble_cloud_collapse.py)
+    SPHERICAL_WAVE = "spherical_wave"
 
 
 class StepLimit(str, enum.Enum):
@@ -174,6 +186,11 @@ class NucleiConfig:
     coupling_cfl: float = 0.4
     alpha_max: float = 0.5  # void fraction used in the sources is clipped here [-]
     reference_ode: bool = False  # summary: compare nucleus 0 with the gpucav.bubble Keller-Herring ODE at p = driving
+    # the p_inf(t) the references (reference_ode, report 'cloud': isolated-bubble ODE and interacting bubbles) are
+    # driven by; None: Case.driving.  For a case whose far-field drive is pre-compensated for the domain's
+    # acoustics (cases/bubble_cloud_collapse.py), the drive that arrives at the cloud
+    reference_driving: DrivingPressure | None = None
+    reference_field: ReferenceField = ReferenceField.UNIFORM  # report 'cloud': see ReferenceField
     # a nucleus that outgrows the grid becomes resolved gas of the fluid and back (gpucav/nuclei/conversion.py)
     conversion: ConversionConfig | None = None
     report: NucleiReport = NucleiReport.NONE  # extra summary items
