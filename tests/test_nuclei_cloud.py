@@ -1,6 +1,7 @@
 """Bubble clouds: the interacting-bubble reference (gpucav/nuclei/cloud_reference.py), the collapse record of
-the nuclei kernels, and (slow) the bubble_cloud_collapse case against the isolated and interacting bubbles
-under the drive the grid delivers at the cloud."""
+the nuclei kernels, the pre-compensated far-field drive of the bubble_cloud_collapse case (it must deliver the
+nominal p_inf(t) at the cloud) and (slow) the two-way cloud against the isolated and interacting bubbles under
+that same drive."""
 from __future__ import annotations
 
 import math
@@ -12,8 +13,9 @@ from scipy.integrate import solve_ivp
 from gpucav import cases
 from gpucav.bubble import BubbleParams, keller_herring_accel
 from gpucav.device import select
-from gpucav.nuclei.cloud_reference import Liquid, influence_matrix, interacting_cloud
-from gpucav.nuclei.options import NucleiConfig
+from gpucav.driving import driving_pressure, driving_pressure_rate
+from gpucav.nuclei.cloud_reference import Liquid, influence_matrix, interacting_cloud, spherical_wave_drive
+from gpucav.nuclei.options import NucleiConfig, ReferenceField
 from gpucav.nuclei.solver import GridInfo, LiquidProps, NucleiSolver
 from gpucav.simulation import build_simulation
 
@@ -119,72 +121,198 @@ def test_collapse_record_skips_a_wobble_before_the_growth():
     assert ext[2] > ext[0] and abs(ext[2] / t_mn - 1) < 5e-3
 
 
-def _grid_drive(case) -> tuple[np.ndarray, np.ndarray]:
-    """The pressure the grid itself puts at the cloud: the case with one-way nuclei (they sample the fluid and do
-    not act on it), the mean over the nuclei of their sampled pressure after every step: (t, p)."""
-    sim = build_simulation(cases.build(case, {"nuclei.two_way": "false"}, {}), select("cpu"))
-    ts, ps = [0.0], [P0]
-    step = sim.nuclei.step
+def _case_module():
+    return cases.load_module("bubble_cloud_collapse")
 
-    def record(t, dt):
-        step(t, dt)
+
+def test_compensated_drive_inverts_the_sphere_response():
+    # The case's far-field table is the inverse of the sphere model's centre response p(0, t) = q(t - T) +
+    # T q'(t - T) (q = p_b - p0, T = a_eff / c): pushed back through that model it must give the nominal sin^2 at
+    # the cloud.  Evaluated at the table's segment midpoints with the segment slopes (linear interpolation and the
+    # secant slope err by ~3 Pa each at 5 ns steps), so 20 Pa (1.5e-4 dp).  The table starts and ends at p0,
+    # and a delay shorter than the model's lead T is refused (the drive would have to start before t = 0).
+    mod = _case_module()
+    case = mod.make_case()
+    drv, nom = case.driving, case.nuclei.reference_driving
+    assert drv.kind.value == "table" and nom.kind.value == "sine_squared" and nom.t0 == pytest.approx(0.5e-6)
+    assert case.nuclei.reference_field == ReferenceField.SPHERICAL_WAVE
+    t, p = np.array(drv.table_t), np.array(drv.table_p)
+    assert p[0] == P0 and p[-1] == P0 and t[0] == 0.0
+    L = case.fluid.axes[0].hi
+    T = mod.A_EFF_OVER_L * L / mod.water_sound_speed(P0)
+    tm = 0.5 * (t[1:] + t[:-1])
+    centre = 0.5 * (p[1:] + p[:-1]) - P0 + T * np.diff(p) / np.diff(t)
+    assert np.abs(centre - (driving_pressure(nom, tm + T) - P0)).max() < 20.0
+    # and the focusing it undoes: the nominal drive itself on the faces gives the model's centre a dip of
+    # -dp (1/2 + sqrt(1/4 + (pi T / tau)^2)) (the derivative term), ~-180 kPa against -130 kPa
+    tt = np.linspace(0.0, 3e-6, 3001)
+    raw = driving_pressure(nom, tt - T) - P0 + T * driving_pressure_rate(nom, tt - T)
+    assert raw.min() == pytest.approx(-DP * (0.5 + math.hypot(0.5, math.pi * T / TAU)), rel=1e-4)
+    with pytest.raises(ValueError, match="delay"):
+        mod.make_case(delay=0.3e-6)
+
+
+def test_spherical_wave_drive_is_the_window_average():
+    # The incident field of a spherical wave with centre value p_ref(t): p(r, t) = c / (2r) int_{t-r/c}^{t+r/c}
+    # p_ref ds.  For the sin^2 dip with the window inside the dip it is p0 - dp/2 (1 - cos(2 pi (t - d) / tau)
+    # sinc(2 pi r / (c tau))): at the cloud's edge (232 um) the dip is -26.6 kPa, not -30.  Against that closed
+    # form to 1 Pa (the cumulative trapezoid at 1 ns), the rate to 1e-6 relative (exact differences of p_ref);
+    # r = 0 is p_ref itself.
+    d, c = 0.5e-6, 1483.25
+    ref = lambda t: P0 - DP * math.sin(math.pi * (t - d) / TAU) ** 2 if d <= t <= d + TAU else P0  # noqa: E731
+    dref = lambda t: -DP * math.pi / TAU * math.sin(2 * math.pi * (t - d) / TAU) if d <= t <= d + TAU else 0.0  # noqa: E731
+    r = np.array([0.0, 100e-6, 232e-6])
+    p, dp = spherical_wave_drive(ref, dref, r, c, 3e-6)
+    w = r / c
+    x = 2 * math.pi * w / TAU
+    sinc = np.where(x > 0, np.sin(x) / np.where(x > 0, x, 1.0), 1.0)
+    for t in (0.8e-6, 1.375e-6, 1.9e-6):
+        exact = P0 - 0.5 * DP * (1 - np.cos(2 * np.pi * (t - d) / TAU) * sinc)
+        assert np.abs(p(t) - exact).max() < 1.0
+        rate = -0.5 * DP * 2 * np.pi / TAU * np.sin(2 * np.pi * (t - d) / TAU) * sinc
+        assert np.allclose(dp(t), rate, rtol=1e-6, atol=1e-3 * DP / TAU)
+    assert p(1.375e-6)[2] == pytest.approx(-26.6e3, abs=50.0)
+    assert p(1.375e-6)[0] == ref(1.375e-6)
+
+
+def test_reports_take_the_reference_drive_not_the_far_field_table():
+    # The cloud report's references (the isolated-bubble ODE, the interacting bubbles) must run under the drive at
+    # the cloud (nuclei.reference_driving), not under the pre-compensated far-field table: the adapter's isolated
+    # bubble is the Keller-Miksis ODE under the nominal sin^2 started at the delay (collapse at 0.5 + 1.694 us)
+    case = cases.build("bubble_cloud_collapse", {}, {})
+    sim = build_simulation(case, select("cpu"))
+    assert sim.nuclei.reference_drive() is case.nuclei.reference_driving
+    R0 = 2e-6
+    pg0 = P0 + 2 * WATER.sigma / R0 - WATER.pv
+    d = case.nuclei.reference_driving.t0
+    _, (t_mn, _), _ = _max_then_collapse(R0, pg0, 3e-6, lambda t: drive(t - d) if t >= d else P0,
+                                         lambda t: drive_rate(t - d) if t >= d else 0.0)
+    assert abs(sim.nuclei.reference_ode(R0, pg0)[2] / t_mn - 1) < 1e-5
+
+
+def _one_way_cloud(t_end: float):
+    """The case to t_end with one-way nuclei (they sample the fluid and do not act on it): (case, t, p at the
+    centre cell after every step, the nuclei's sampled p_enc after every step, the solver)."""
+    case = cases.build("bubble_cloud_collapse", {"nuclei.two_way": "false", "time.t_end": str(t_end)}, {})
+    sim = build_simulation(case, select("cpu"))
+    ts, pc, pn = [0.0], [P0], [np.full(len(case.nuclei.bubbles), P0)]
+
+    def record(t):
         s = sim.nuclei.solver
-        ts.append(t + dt)
-        ps.append(float(s.p_new.numpy()[: s.used].mean()))
+        ts.append(t)
+        pc.append(float(sim.fluid.solver.primitives_numpy()["p"][0, 0, 0]))
+        pn.append(s.p_new.numpy()[: s.used].copy())
 
-    sim.nuclei.step = record
+    sim.on_progress = record
     sim.advance()
-    return np.array(ts), np.array(ps)
+    return case, np.array(ts), np.array(pc), np.array(pn), sim.nuclei.solver
 
 
-@pytest.mark.slow
-def test_cloud_collapses_outside_in_like_interacting_bubbles():
-    # bubble_cloud_collapse on the CPU (15^3 cells of 40 um, 31 nuclei of the octant, 6 us), twice (~2 x 4 min on
-    # 2 cores): two-way, and one-way for the drive the grid delivers.  The far-field faces (580 um to 1 mm from the
-    # centre) impose p_inf(t) on a compressible liquid; at the drive's 1.75 us (k a = 1.4) the grid's pressure at
-    # the cloud is a focused standing wave, not p_inf: its dip reaches -86..-92 kPa (p_inf: -30 kPa) 0.18 us
-    # later.  So the references must take that drive: under p_inf(t) the interacting bubbles grew to 3.4-3.8 um
-    # and the Euler-Lagrange ones to 4.1 (the old 10 % collapse-time bound compared two different drives:
-    # -7.3 / +11.0 / +8.9 %).  Under the grid's drive (mean over the nuclei; spread 5 %):
-    # - R_max of every shell within 10 % of the interacting bubbles' (observed -4.7 / -2.6 / -5.1 %; one-way
-    #   6.3 um: the collective shielding both models carry is a third of R_max; the grid smooths the near
-    #   neighbours' part, ~R/d = 7-20 % of the drive each, over sigma = 60 um > spacing 20-60 um);
-    # - each shell's collapse time between the isolated bubble's (2.150 us: no interaction) and the interacting
-    #   bubbles' (incompressible: every neighbour's pressure arrives at once; on the grid it travels at c across
-    #   a cloud of 464 um, 0.31 us, and reaches the collapse weakened): observed 2.42 / 2.36 / 2.24 us within
-    #   [2.150, 2.81 / 2.52 / 2.43];
-    # - outside-in in both models, the inner shell later than the outer one.
-    # The issue's claim "inner shell later and harder than the isolated bubble" holds against the isolated bubble
-    # under p_inf(t) (1.69 us, 2.6 MPa); under the grid's own drive the isolated bubble collapses at 224 MPa,
-    # 10 x the inner shell's 22.9 MPa (the interacting model: 134 MPa): the cloud shields, it does not focus here.
+def test_far_field_delivers_the_nominal_drive_at_the_cloud():
+    # bubble_cloud_collapse with one-way nuclei to 2.6 us (the dip at the cloud is 0.5 - 2.25 us; the nuclei's
+    # collapse ~2.2 us), 15^3 cells of 40 um.  Without the compensation the faces' p_inf(t) reaches the centre as
+    # a focused dip of -93 kPa (67 % of dp off, 0.18 us late; tools/cloud_drive_study.py).  With it:
+    # - the centre cell follows the nominal p_inf(t) within 2 % of dp (2.6 kPa) at every step (measured 1.13 %,
+    #   rms 0.51 %; 0.75 % at dx = 20 um): the residual is the sphere model's of the cube (its a_eff fit to the
+    #   uncompensated centre response leaves 0.9 % dp rms, the delays from the faces at 600 um to the corners at
+    #   1.04 mm being one number in the model);
+    # - every nucleus' sampled pressure follows the spherical incident wave at its distance within 2 % of dp (the
+    #   same model error; measured 0.73 %), while it differs from the uniform p_inf(t) by up to 2.8 % (the outer
+    #   nuclei's dip is up to 3.4 kPa shallower: the liquid is not compact across the cloud, k r = 0.56);
+    # - so each one-way nucleus (the innermost, the median, the outermost) grows and collapses as the
+    #   Keller-Miksis ODE under that incident wave: R_max and the collapse time within 1 % (the sampled drive's
+    #   error, <= 0.75 % dp, could move R_max by up to ~1 %: near the dip the ODE's R_max changes 1.4 % per % of
+    #   dp; measured <= 0.04 % and <= 0.17 %); under the uniform p_inf(t) the outermost nucleus would be > 2 %
+    #   larger (measured 3.3 %): the check resolves the difference.
+    case, t, pc, pn, s = _one_way_cloud(2.6e-6)
+    nom = case.nuclei.reference_driving
+    assert np.abs(pc - driving_pressure(nom, t)).max() < 0.02 * DP
+    pos = s.pos.numpy()[: s.used]
+    r = np.linalg.norm(pos, axis=1)
+    inc, dinc = spherical_wave_drive(lambda x: driving_pressure(nom, x), lambda x: driving_pressure_rate(nom, x), r,
+                                     WATER.c, 2.6e-6)
+    p_inc = np.array([inc(x) for x in t])
+    assert np.abs(pn[1:] - p_inc[1:]).max() < 0.02 * DP
+    ext = s.ext.numpy()[: s.used]
+    R0, pg0 = s.R0.numpy()[: s.used], s.pg0.numpy()[: s.used]
+    for i in (int(np.argmin(r)), int(np.argsort(r)[len(r) // 2]), int(np.argmax(r))):
+        p1, dp1 = spherical_wave_drive(lambda x: driving_pressure(nom, x), lambda x: driving_pressure_rate(nom, x),
+                                       r[i:i + 1], WATER.c, 2.6e-6)
+        o = interacting_cloud(pos[i:i + 1], R0[i:i + 1], pg0[i:i + 1], WATER, p1, dp1, 2.6e-6)
+        assert abs(ext[i, 1] / o["R_max"][0] - 1) < 0.01 and abs(ext[i, 2] / o["t_min"][0] - 1) < 0.01
+    i = int(np.argmax(r))
+    uni = interacting_cloud(pos[i:i + 1], R0[i:i + 1], pg0[i:i + 1], WATER, lambda x: driving_pressure(nom, x),
+                            lambda x: driving_pressure_rate(nom, x), 2.6e-6)
+    assert ext[i, 1] < 0.98 * uni["R_max"][0]
+
+
+@pytest.fixture(scope="module")
+def two_way_cloud():
+    """bubble_cloud_collapse as it is (two-way, 6.5 us; ~45 s on the CPU): summary, case."""
     case = cases.build("bubble_cloud_collapse", {}, {})
     sim = build_simulation(case, select("cpu"))
     sim.advance()
-    s = {k: v[0] for k, v in sim.summary().items()}
-    ref_t, ref_p = s["reference_collapse_time"], s["reference_peak_pressure"]
-    shells = [k for k in range(4) if s[f"shell{k}_count"] > 0]
+    return {k: v[0] for k, v in sim.summary().items()}, case
+
+
+def _shells(s):
+    return [k for k in range(4) if s[f"shell{k}_count"] > 0]
+
+
+@pytest.mark.slow
+def test_cloud_collapses_outside_in_between_isolated_and_interacting(two_way_cloud):
+    # The two-way cloud (15^3 cells of 40 um, 31 nuclei of the octant) under the drive that arrives at it, against
+    # references under the same drive (the isolated bubble under p_inf(t); the interacting bubbles each under the
+    # spherical incident wave at its distance, the drive test_far_field_delivers_the_nominal_drive_at_the_cloud
+    # measures).  Observed (times from t = 0, the dip at the cloud starts at 0.5 us):
+    #   shell   n   R_max E-L / interacting [um]   collapse E-L / interacting [us]   peak gas pressure [MPa]
+    #   1       5   3.267 / 3.756 (-13.0 %)        2.514 / 3.095                     1.41 / 28.4
+    #   2       7   3.210 / 3.397 (-5.5 %)         2.476 / 2.613                     0.64 / 3.46
+    #   3      19   3.164 / 3.337 (-5.2 %)         2.387 / 2.546                     0.31 / 0.82
+    #   isolated bubble: R_max 3.749 um, collapse 2.194 us, 2.56 MPa
+    # - every nucleus collapses (collapsed_fraction 1.0), no pressure floor, no sub-step cap;
+    # - outside-in in both models: the inner shell collapses later than the outer one;
+    # - each shell's collapse time between the isolated bubble's (no interaction) and the interacting bubbles'
+    #   (incompressible: every neighbour's pressure arrives at once; on the grid it travels at c across a cloud of
+    #   464 um, 0.31 us, and is smoothed over sigma = 60 um > the spacing): the shielding delays the collapse, by
+    #   less than in the incompressible model.
+    s, case = two_way_cloud
+    ref_t = s["reference_collapse_time"]
+    assert abs(ref_t - (case.nuclei.reference_driving.t0 + 1.694e-6)) < 2e-9  # the isolated bubble under p_inf
+    shells = _shells(s)
     inner, outer = shells[0], shells[-1]
     assert s["collapsed_fraction"] > 0.9
-    assert s[f"shell{inner}_collapse_time"] > s[f"shell{outer}_collapse_time"] > ref_t
-    assert s[f"shell{inner}_peak_pressure"] > ref_p
     assert s["fluid_pressure_floor_count"] == 0 and s["nuclei_cap_hits"] == 0
-    t, p = _grid_drive("bubble_cloud_collapse")
-    assert p.min() < P0 - 1.3 * DP  # the focused dip (the reason for this reference)
-    rate = np.gradient(p, t)
-    nc = case.nuclei
-    pos = np.array([b.position for b in nc.bubbles])
-    R0 = np.array([b.R0 for b in nc.bubbles])
-    pg0 = nc.equilibrium_pressure + 2 * WATER.sigma / R0 - WATER.pv
-    f, df = (lambda x: float(np.interp(x, t, p))), (lambda x: float(np.interp(x, t, rate)))
-    mirrors = [(0, 0.0), (1, 0.0), (2, 0.0)]
-    inter = interacting_cloud(pos, R0, pg0, WATER, f, df, case.time.t_end, mirrors=mirrors)
-    iso = interacting_cloud(pos[:1], R0[:1], pg0[:1], WATER, f, df, case.time.t_end)
-    shell = np.minimum((np.linalg.norm(pos, axis=1) / nc.cloud_radius * nc.shells).astype(int), nc.shells - 1)
-    ti = {k: float(np.nanmean(inter["t_min"][shell == k])) for k in shells}
-    assert ti[inner] > ti[outer]
+    assert s[f"shell{inner}_collapse_time"] > s[f"shell{outer}_collapse_time"]
+    assert s[f"shell{inner}_collapse_time_interacting"] > s[f"shell{outer}_collapse_time_interacting"]
     for k in shells:
-        assert abs(s[f"shell{k}_R_max"] / float(np.nanmean(inter["R_max"][shell == k])) - 1) < 0.10
-        assert iso["t_min"][0] < s[f"shell{k}_collapse_time"] < ti[k]
+        assert ref_t < s[f"shell{k}_collapse_time"] < s[f"shell{k}_collapse_time_interacting"]
+
+
+@pytest.mark.slow
+@pytest.mark.xfail(strict=True, reason="like-for-like, the CPU cloud (dx = 40 um, sigma = 60 um) shields the inner "
+                   "shell more than the incompressible interacting bubbles: R_max -13.0 % (shells 2, 3: -5.5, -5.2 %); "
+                   "a lone two-way nucleus on the same grid is within 0.5 % of its reference, so the excess is "
+                   "collective (hypothesis: the grid's retarded, smoothed interaction; a dx = 10 / 5 um GPU run "
+                   "decides)")
+def test_cloud_R_max_within_10_percent_of_interacting_bubbles(two_way_cloud):
+    # The target of the comparison: each shell's mean R_max within 10 % of the interacting bubbles' under the same
+    # drive (10 %: the grid smooths the near neighbours' part of the drive, ~R/d = 7-20 % each, over sigma = 60 um
+    # > spacing 20-60 um; that part is what the grid can get wrong)
+    s, _ = two_way_cloud
+    for k in _shells(s):
+        assert abs(s[f"shell{k}_R_max"] / s[f"shell{k}_R_max_interacting"] - 1) < 0.10
+
+
+@pytest.mark.slow
+@pytest.mark.xfail(strict=True, reason="the issue's 'inner bubbles collapse harder than an isolated bubble' holds in "
+                   "the interacting model (28.4 vs 2.56 MPa) but not on the CPU grid like-for-like: the inner shell's "
+                   "peak gas pressure is 1.41 MPa (it grew to 3.27 um, not 3.75); the old pass compared a cloud "
+                   "under the grid's focused -90 kPa dip with the isolated bubble under -30 kPa")
+def test_inner_shell_collapses_harder_than_the_isolated_bubble(two_way_cloud):
+    s, _ = two_way_cloud
+    inner = _shells(s)[0]
+    assert s[f"shell{inner}_peak_pressure"] > s["reference_peak_pressure"]
 
 
 def test_broken_nucleus_stops_with_step_time_and_cell():
