@@ -33,7 +33,6 @@ import enum
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.optimize import brentq
 
 # The paper's Tillotson water constants (section 2.3, eq. 21).
 TILLOTSON_WATER = dict(omega=0.28, A=2.20e9, B=9.54e9, C=1.48e10, e0=3.54e5, p0=1.0e5, rho0=1000.0)
@@ -121,6 +120,8 @@ def material_table(materials: list[MieGruneisen]) -> np.ndarray:
 
 def density_from_pressure(m: MieGruneisen, p: float, e: float | None = None) -> float:
     """Density at pressure ``p`` on the reference energy e = e_ref (Tillotson: water at rest)."""
+    from scipy.optimize import brentq  # lazy: scipy costs ~0.5 s of every process start
+
     e = m.e_ref if e is None else e
     lo, hi = 1e-3 * m.rho_ref, 10.0 * m.rho_ref
     return float(brentq(lambda r: float(m.pressure(r, e)) - p, lo, hi, xtol=1e-14 * m.rho_ref))

@@ -31,7 +31,6 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.integrate import solve_ivp
 
 from ..contracts import BlowUp
 from ..driving import DrivingPressure, driving_breakpoints, driving_pressure, driving_pressure_rate
@@ -198,6 +197,8 @@ class SphericalBubble:
 
         crushed.terminal = True
         crushed.direction = -1
+        from scipy.integrate import solve_ivp  # lazy: half a second of every process start
+
         sol = solve_ivp(self._rhs, (a, b), self.y, method="Radau", rtol=self.cfg.rtol,
                         atol=[self.cfg.atol_radius, self.cfg.atol_radius / max(b - a, 1e-30)],
                         events=[turn, crushed], dense_output=False)

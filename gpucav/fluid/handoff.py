@@ -32,9 +32,6 @@ import time
 from dataclasses import dataclass
 
 import numpy as np
-from matplotlib.path import Path
-from scipy.interpolate import RegularGridInterpolator
-from scipy.spatial import cKDTree
 
 from ..contracts import HandoffState
 
@@ -79,6 +76,8 @@ def polygon_volume(pr: np.ndarray, pz: np.ndarray) -> float:
 
 def gas_fraction(grid, pr: np.ndarray, pz: np.ndarray, sub: int = SUBSAMPLES) -> np.ndarray:
     """Gas volume fraction (nj, ni) of the polygon's solid of revolution on an r-z grid."""
+    from matplotlib.path import Path  # lazy (as scipy below): only hand-off runs pay the import
+
     path = Path(np.c_[pr, pz], closed=True)
     fr, fz = grid.faces[0], grid.faces[1]
     rc, zc = grid.centers(0), grid.centers(1)
@@ -146,6 +145,8 @@ def _near_surface_fields(state: HandoffState, pts: np.ndarray, chunk: int, near_
     between the bubble pressure (the fluid model's interface condition, no surface tension) and the
     field pressure at d = delta.
     """
+    from scipy.spatial import cKDTree
+
     sp, sv, seg = state.surface_points, state.surface_velocity, state.surface_element_length
     d, k = cKDTree(sp).query(pts)
     delta = near_factor * seg[k]
@@ -186,6 +187,8 @@ def liquid_fields(state: HandoffState, grid, outside: np.ndarray, *, chunk: int 
     far = outside & ~box
     n_exact, n_interp = int(near.sum()), 0
     if far.any():
+        from scipy.interpolate import RegularGridInterpolator
+
         si = np.unique(np.r_[np.arange(0, rc.size, stride), rc.size - 1])
         sj = np.unique(np.r_[np.arange(0, zc.size, stride), zc.size - 1])
         CR, CZ = np.meshgrid(rc[si], zc[sj])
@@ -211,6 +214,8 @@ def handoff_conserved(solver, state: HandoffState, *, gas: int, liquid: int, rho
     ag = np.clip(gas_fraction(g, pr, pz, sub), 0.0, 1.0)
     rc, zc = g.centers(0), g.centers(1)
     R, Z = np.meshgrid(rc, zc)
+    from matplotlib.path import Path
+
     inside_c = Path(np.c_[pr, pz], closed=True).contains_points(np.c_[R.ravel(), Z.ravel()]).reshape(R.shape)
     fields, n_exact, n_interp = liquid_fields(state, g, ~inside_c, chunk=chunk)
     ur, uz, pl = fields
