@@ -30,6 +30,7 @@ A)
   ;;
 B)
   TAIL=10 step bench_fluid_256 120 $G bench fluid --device cuda --arg n=256 --arg steps=20 --arg graph_steps=16 --json "$OUT/bench_fluid_256.json"
+  [[ -f dedupe_old_kernels/compare_kernels.py ]] && TAIL=4 step dedupe_kernels 120 python3 dedupe_old_kernels/compare_kernels.py cuda
   TAIL=14 step gpu_nuclei 200 $PT tests/test_nuclei_coupled.py tests/test_nuclei_conversion.py
   TAIL=10 step bench_nuclei 200 $G bench nuclei --device cuda --arg n=256 --arg "nuclei=[10000,100000,1000000,10000000]" --json "$OUT/bench_nuclei.json"
   ;;
