@@ -23,7 +23,10 @@ maximum, R_max and the peak gas pressure there, against the isolated bubble (the
 p_enc = p_inf(t), ``reference_*``) and against the same nuclei as interacting bubbles in an incompressible
 liquid (``*_interacting``; gpucav/nuclei/cloud_reference.py) each driven by the spherical wave at its distance
 (nuclei.reference_driving = p_inf, nuclei.reference_field 'spherical_wave'): both are driven like the grid's
-nuclei.  ``--param compensate=false`` puts p_inf(t) itself on the faces (the focused dip; the references are then
+nuclei; and (``*_retarded``, nuclei.retarded_reference) the interacting bubbles with each neighbour's pressure
+arriving a travel time d/c late, as the compressible grid carries it: the like-for-like reference (at dx = 40 um
+R_max within 0.02 %, collapse times -2.7 / -1.8 / -1.4 % inner -> outer; the incompressible model's inner shell
+grows 13 % larger; tests/test_nuclei_cloud.py).  ``--param compensate=false`` puts p_inf(t) itself on the faces (the focused dip; the references are then
 not like-for-like).
 
 CPU-small: the defaults (dx = 40 um, 15^3 cells).  GPU: ``--param dx=5e-6`` (116^3 cells, dx / R_max ~ 1) or
@@ -137,7 +140,8 @@ def make_case(bubbles: int = 250, R0: float = 2e-6, cloud_radius: float = 232e-6
     nuclei = NucleiConfig(bubbles=tuple(Nucleus(position=tuple(float(v) for v in x), R0=float(R0)) for x in pos),
                           equilibrium_pressure=P0, gravity=(0.0, 0.0, 0.0), kernel_width=1.5,
                           report=NucleiReport.CLOUD, cloud_center=(0.0, 0.0, 0.0), cloud_radius=float(cloud_radius),
-                          shells=4, reference_driving=nominal, reference_field=ReferenceField.SPHERICAL_WAVE)
+                          shells=4, reference_driving=nominal, reference_field=ReferenceField.SPHERICAL_WAVE,
+                          retarded_reference=True)
     case = Case(name="bubble_cloud_collapse", description=DESCRIPTION,
                 time=TimeConfig(t_end=float(t_end), cfl=0.3), output=OutputConfig(samples=200, checkpoints=0, plots=False),
                 liquid=LiquidConfig(),

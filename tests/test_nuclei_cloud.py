@@ -14,7 +14,8 @@ from gpucav import cases
 from gpucav.bubble import BubbleParams, keller_herring_accel
 from gpucav.device import select
 from gpucav.driving import driving_pressure, driving_pressure_rate
-from gpucav.nuclei.cloud_reference import Liquid, influence_matrix, interacting_cloud, spherical_wave_drive
+from gpucav.nuclei.cloud_reference import (Liquid, influence_matrix, interacting_cloud, retarded_cloud,
+                                           spherical_wave_drive)
 from gpucav.nuclei.options import NucleiConfig, ReferenceField
 from gpucav.nuclei.solver import GridInfo, LiquidProps, NucleiSolver
 from gpucav.simulation import build_simulation
@@ -66,6 +67,23 @@ def test_one_interacting_bubble_is_the_keller_miksis_ode():
     assert abs(o["R_max"][0] / R_mx - 1) < 1e-5
     assert abs(o["t_min"][0] / t_mn - 1) < 1e-5
     assert abs(o["R_min"][0] / R_mn - 1) < 1e-3  # the record's R at the turn from linear R' interpolation
+
+
+def test_retarded_cloud_of_one_bubble_is_the_interacting_one():
+    # With one bubble (no neighbours) the retarded model is the same Keller-Miksis equation integrated by fixed-step
+    # RK4 at 0.5 ns instead of adaptive RK45: R_max, t_min, R_min to 1e-5 (measured 1e-7 .. 2e-7).  With a wall
+    # image at 20 um (travel time 13 ns) the image's pressure arrives late: the collapse is still delayed by the
+    # wall (> 1 % as for the incompressible image).  A step longer than the shortest travel time is refused.
+    R0 = 2e-6
+    pg0 = P0 + 2 * WATER.sigma / R0 - WATER.pv
+    a = retarded_cloud([[0.0, 0.0, 0.0]], [R0], [pg0], WATER, drive, drive_rate, 2.2e-6)
+    b = interacting_cloud([[0.0, 0.0, 0.0]], [R0], [pg0], WATER, drive, drive_rate, 2.2e-6)
+    for key in ("R_max", "t_min", "R_min"):
+        assert abs(a[key][0] / b[key][0] - 1) < 1e-5
+    w = retarded_cloud([[0, 0, 10e-6]], [R0], [pg0], WATER, drive, drive_rate, 2.2e-6, mirrors=[(2, 0.0)])
+    assert w["t_min"][0] > a["t_min"][0] * 1.01
+    with pytest.raises(ValueError, match="travel time"):
+        retarded_cloud([[0, 0, 10e-6]], [R0], [pg0], WATER, drive, drive_rate, 1e-7, mirrors=[(2, 0.0)], step=20e-9)
 
 
 def test_wall_image_equals_explicit_mirror_bubble():
@@ -248,7 +266,8 @@ def test_far_field_delivers_the_nominal_drive_at_the_cloud():
 
 @pytest.fixture(scope="module")
 def two_way_cloud():
-    """bubble_cloud_collapse as it is (two-way, 6.5 us; ~45 s on the CPU): summary, case."""
+    """bubble_cloud_collapse as it is (two-way, 6.5 us, with the three references; ~35-50 s on the CPU): summary,
+    case."""
     case = cases.build("bubble_cloud_collapse", {}, {})
     sim = build_simulation(case, select("cpu"))
     sim.advance()
@@ -259,23 +278,29 @@ def _shells(s):
     return [k for k in range(4) if s[f"shell{k}_count"] > 0]
 
 
+# The two-way cloud (15^3 cells of 40 um, 31 nuclei of the octant) under the drive that arrives at it, and three
+# references under the same drive: the isolated bubble under p_inf(t) (reference_*), and the same nuclei as
+# interacting point bubbles, each under the spherical incident wave at its distance (the drive that
+# test_far_field_delivers_the_nominal_drive_at_the_cloud measures), with the interaction either instantaneous
+# (incompressible, *_interacting) or arriving a travel time d/c late (*_retarded; cloud_reference.retarded_cloud).
+# Observed (times from t = 0; the dip at the cloud starts at 0.5 us; dx = 20 um in brackets):
+#   shell  n  R_max [um] E-L / retarded / incompressible   collapse [us] E-L / retarded / incompr.   peak gas p [MPa]
+#   1      5  3.267 (3.270) / 3.267 / 3.756               2.514 (2.560) / 2.583 / 3.095            1.41 (1.86) / 2.24 / 28.4
+#   2      7  3.210 (3.216) / 3.209 / 3.397               2.476 (2.509) / 2.522 / 2.613            0.64 (0.73) / 0.73 / 3.46
+#   3     19  3.164 (3.161) / 3.164 / 3.337               2.387 (2.407) / 2.420 / 2.546            0.31 (0.33) / 0.35 / 0.82
+#   isolated bubble: R_max 3.749 um, collapse 2.194 us, 2.56 MPa
+# The grid carries the interaction at c (across the cloud, 464 um, in 0.31 us against a growth of ~0.7 us): the
+# incompressible model, where it arrives at once, is not the like-for-like reference (its inner shell grows as
+# much as an isolated bubble, 3.76 um, the acceleration and deceleration phases' neighbour pressures cancelling);
+# the retarded one is, and the Euler-Lagrange cloud matches it.
+
+
 @pytest.mark.slow
 def test_cloud_collapses_outside_in_between_isolated_and_interacting(two_way_cloud):
-    # The two-way cloud (15^3 cells of 40 um, 31 nuclei of the octant) under the drive that arrives at it, against
-    # references under the same drive (the isolated bubble under p_inf(t); the interacting bubbles each under the
-    # spherical incident wave at its distance, the drive test_far_field_delivers_the_nominal_drive_at_the_cloud
-    # measures).  Observed (times from t = 0, the dip at the cloud starts at 0.5 us):
-    #   shell   n   R_max E-L / interacting [um]   collapse E-L / interacting [us]   peak gas pressure [MPa]
-    #   1       5   3.267 / 3.756 (-13.0 %)        2.514 / 3.095                     1.41 / 28.4
-    #   2       7   3.210 / 3.397 (-5.5 %)         2.476 / 2.613                     0.64 / 3.46
-    #   3      19   3.164 / 3.337 (-5.2 %)         2.387 / 2.546                     0.31 / 0.82
-    #   isolated bubble: R_max 3.749 um, collapse 2.194 us, 2.56 MPa
     # - every nucleus collapses (collapsed_fraction 1.0), no pressure floor, no sub-step cap;
-    # - outside-in in both models: the inner shell collapses later than the outer one;
-    # - each shell's collapse time between the isolated bubble's (no interaction) and the interacting bubbles'
-    #   (incompressible: every neighbour's pressure arrives at once; on the grid it travels at c across a cloud of
-    #   464 um, 0.31 us, and is smoothed over sigma = 60 um > the spacing): the shielding delays the collapse, by
-    #   less than in the incompressible model.
+    # - outside-in in all three cloud models: the inner shell collapses later than the outer one;
+    # - each shell's collapse time between the isolated bubble's (no interaction) and the incompressible
+    #   interacting bubbles' (the most shielding: every neighbour's pressure at once)
     s, case = two_way_cloud
     ref_t = s["reference_collapse_time"]
     assert abs(ref_t - (case.nuclei.reference_driving.t0 + 1.694e-6)) < 2e-9  # the isolated bubble under p_inf
@@ -283,32 +308,46 @@ def test_cloud_collapses_outside_in_between_isolated_and_interacting(two_way_clo
     inner, outer = shells[0], shells[-1]
     assert s["collapsed_fraction"] > 0.9
     assert s["fluid_pressure_floor_count"] == 0 and s["nuclei_cap_hits"] == 0
-    assert s[f"shell{inner}_collapse_time"] > s[f"shell{outer}_collapse_time"]
-    assert s[f"shell{inner}_collapse_time_interacting"] > s[f"shell{outer}_collapse_time_interacting"]
+    for tag in ("", "_interacting", "_retarded"):
+        assert s[f"shell{inner}_collapse_time{tag}"] > s[f"shell{outer}_collapse_time{tag}"]
     for k in shells:
         assert ref_t < s[f"shell{k}_collapse_time"] < s[f"shell{k}_collapse_time_interacting"]
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(strict=True, reason="like-for-like, the CPU cloud (dx = 40 um, sigma = 60 um) shields the inner "
-                   "shell more than the incompressible interacting bubbles: R_max -13.0 % (shells 2, 3: -5.5, -5.2 %); "
-                   "a lone two-way nucleus on the same grid is within 0.5 % of its reference, so the excess is "
-                   "collective (hypothesis: the grid's retarded, smoothed interaction; a dx = 10 / 5 um GPU run "
-                   "decides)")
-def test_cloud_R_max_within_10_percent_of_interacting_bubbles(two_way_cloud):
-    # The target of the comparison: each shell's mean R_max within 10 % of the interacting bubbles' under the same
-    # drive (10 %: the grid smooths the near neighbours' part of the drive, ~R/d = 7-20 % each, over sigma = 60 um
-    # > spacing 20-60 um; that part is what the grid can get wrong)
+def test_cloud_matches_the_retarded_interacting_bubbles(two_way_cloud):
+    # Like-for-like (same drive, interaction at the speed of sound): each shell's R_max and collapse time within
+    # 3 % of the retarded interacting bubbles' (the issue's bar for one nucleus against its ODE; the drive itself
+    # is delivered within 0.73 % of dp, worth <= 1 % in R_max).  Measured: R_max -0.01 / +0.02 / -0.01 %, collapse
+    # time -2.66 / -1.82 / -1.37 % (dx = 20 um: -0.9 / -0.5 / -0.5 %: the grid's error, converging).  And the
+    # cloud focuses inwards in both: the inner shell's peak gas pressure is the highest.
     s, _ = two_way_cloud
-    for k in _shells(s):
-        assert abs(s[f"shell{k}_R_max"] / s[f"shell{k}_R_max_interacting"] - 1) < 0.10
+    shells = _shells(s)
+    for k in shells:
+        assert abs(s[f"shell{k}_R_max"] / s[f"shell{k}_R_max_retarded"] - 1) < 0.03
+        assert abs(s[f"shell{k}_collapse_time"] / s[f"shell{k}_collapse_time_retarded"] - 1) < 0.03
+    for tag in ("", "_retarded"):
+        peaks = [s[f"shell{k}_peak_pressure{tag}"] for k in shells]
+        assert peaks == sorted(peaks, reverse=True)
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(strict=True, reason="the issue's 'inner bubbles collapse harder than an isolated bubble' holds in "
-                   "the interacting model (28.4 vs 2.56 MPa) but not on the CPU grid like-for-like: the inner shell's "
-                   "peak gas pressure is 1.41 MPa (it grew to 3.27 um, not 3.75); the old pass compared a cloud "
-                   "under the grid's focused -90 kPa dip with the isolated bubble under -30 kPa")
+@pytest.mark.xfail(strict=True, reason="at dx = 40 um the inner shell's collapse is too soft: peak gas pressure 1.41 "
+                   "vs 2.24 MPa of the retarded interacting bubbles (-37 %; R_min +12 %); shells 2, 3: -12, -11 %; at "
+                   "dx = 20 um 1.86 MPa (-17 %), i.e. converging, but not within the bar on the CPU grid")
+def test_cloud_peak_pressure_within_the_R_min_bar_of_the_retarded_bubbles(two_way_cloud):
+    # The issue's R_min bar for one nucleus (5 %) as a peak gas pressure, p_g0 (R0 / R_min)^(3k): 1.05^4.2 - 1 = 23 %
+    s, _ = two_way_cloud
+    for k in _shells(s):
+        assert abs(s[f"shell{k}_peak_pressure"] / s[f"shell{k}_peak_pressure_retarded"] - 1) < 0.23
+
+
+@pytest.mark.slow
+@pytest.mark.xfail(strict=True, reason="the issue's 'inner bubbles collapse harder than an isolated bubble' holds only "
+                   "in the incompressible interacting model (28.4 vs 2.56 MPa): like-for-like the retarded model's "
+                   "inner shell reaches 2.24 MPa and the Euler-Lagrange one 1.41 MPa (1.86 at dx = 20 um), both below "
+                   "the isolated bubble (they grow to 3.27 um, not 3.75: the cloud shields); the old pass compared a "
+                   "cloud under the grid's focused -90 kPa dip with the isolated bubble under -30 kPa")
 def test_inner_shell_collapses_harder_than_the_isolated_bubble(two_way_cloud):
     s, _ = two_way_cloud
     inner = _shells(s)[0]

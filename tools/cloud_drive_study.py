@@ -11,7 +11,8 @@ p_inf, nuclei.reference_driving) and against the spherical incident wave about t
 (gpucav.nuclei.cloud_reference.spherical_wave_drive); errors in % of dp.  ``fit``: the effective radius a_eff of
 the sphere whose centre response p(0, t) = q(t - T) + T q'(t - T), T = a_eff / c, best fits (least squares) the
 centre pressure under the nominal drive on the faces (compensate=false): cases/bubble_cloud_collapse.py's
-A_EFF_OVER_L.  ``cloud``: the case as is, its per-shell summary against the *_interacting keys.
+A_EFF_OVER_L.  ``cloud``: the case as is, its per-shell summary against the *_interacting (incompressible) and *_retarded
+(interaction a travel time late) keys.
 CPU (2-core box): drive ~10-20 s at dx = 40 um, ~1.3 min at 20 um; cloud ~25-45 s.
 """
 from __future__ import annotations
@@ -122,8 +123,12 @@ def main(argv=None) -> int:
             continue
         row = [f"shell{k} n={s[f'shell{k}_count']:.0f}"]
         for key, scale, unit in (("R_max", 1e6, "um"), ("collapse_time", 1e6, "us"), ("peak_pressure", 1e-6, "MPa")):
-            v, ref = s[f"shell{k}_{key}"], s.get(f"shell{k}_{key}_interacting", math.nan)
-            row.append(f"{key} {v * scale:.4g} vs {ref * scale:.4g} {unit} ({100 * (v / ref - 1):+.1f} %)")
+            v = s[f"shell{k}_{key}"]
+            cmp = []
+            for tag in ("interacting", "retarded"):
+                ref = s.get(f"shell{k}_{key}_{tag}", math.nan)
+                cmp.append(f"{tag} {ref * scale:.4g} ({100 * (v / ref - 1):+.2f} %)")
+            row.append(f"{key} {v * scale:.4g} {unit} vs " + ", ".join(cmp))
         print("  " + "; ".join(row))
     return 0
 

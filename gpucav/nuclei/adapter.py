@@ -322,7 +322,8 @@ class NucleiModule:
         and the mean peak gas pressure p_g0 (R0 / R_min)^(3k) at that minimum; fraction collapsed; against the
         isolated bubble (the ODE of reference_ode at p_enc = the reference drive, reference_drive()) of the mean R0,
         and (``*_interacting``, up to 1000 nuclei) against the same nuclei as interacting bubbles
-        (interacting_reference, each driven as nuclei.reference_field says).  Shell 0 is the
+        (interacting_reference, each driven as nuclei.reference_field says), with nuclei.retarded_reference also
+        (``*_retarded``) with the interaction retarded by the travel time.  Shell 0 is the
         centre."""
         s, cfg = self.solver, self.cfg
         n = s.used
@@ -340,6 +341,8 @@ class NucleiModule:
                "reference_R_max": (ref[1], "m"), "collapsed_fraction": (float(done.mean()), "1")}
         act = s.active.numpy()[:n] != 0
         inter = self.interacting_reference(pos[act], R0[act], pg0[act]) if 0 < act.sum() <= 1000 else None
+        ret = (self.interacting_reference(pos[act], R0[act], pg0[act], retarded=True)
+               if cfg.retarded_reference and 0 < act.sum() <= 1000 else None)
         for k in range(cfg.shells):
             m = (shell == k) & done
             cnt = float((shell == k).sum())
@@ -348,20 +351,24 @@ class NucleiModule:
             out[f"shell{k}_collapse_time_spread"] = (float(ext[m, 2].std()) if m.any() else math.nan, "s")
             out[f"shell{k}_peak_pressure"] = (float(np.nanmean(p_peak[m])) if m.any() else math.nan, "Pa")
             out[f"shell{k}_R_max"] = (float(ext[m, 1].mean()) if m.any() else math.nan, "m")
-            if inter is not None:  # the same shell in the interacting-bubble model (gpucav/nuclei/cloud_reference.py)
-                mi = (shell[act] == k) & np.isfinite(inter["t_min"])
+            # the same shell in the interacting-bubble models (gpucav/nuclei/cloud_reference.py)
+            for tag, ref_ in (("interacting", inter), ("retarded", ret)):
+                if ref_ is None:
+                    continue
+                mi = (shell[act] == k) & np.isfinite(ref_["t_min"])
                 for key, col, unit in (("collapse_time", "t_min", "s"), ("peak_pressure", "p_peak", "Pa"),
                                        ("R_max", "R_max", "m")):
-                    out[f"shell{k}_{key}_interacting"] = (float(inter[col][mi].mean()) if mi.any() else math.nan, unit)
+                    out[f"shell{k}_{key}_{tag}"] = (float(ref_[col][mi].mean()) if mi.any() else math.nan, unit)
         return out
 
     def reference_drive(self):
         """The p_inf(t) of the references: nuclei.reference_driving, else Case.driving (the far field's)."""
         return self.case.driving if self.cfg.reference_driving is None else self.cfg.reference_driving
 
-    def interacting_reference(self, pos, R0, pg0) -> dict[str, np.ndarray]:
+    def interacting_reference(self, pos, R0, pg0, retarded: bool = False) -> dict[str, np.ndarray]:
         """The same nuclei as interacting spherical bubbles in an incompressible liquid (Keller-Miksis each, 1/r
-        coupling, mirror images in the grid's walls and symmetry planes) under the reference drive, over the run."""
+        coupling, mirror images in the grid's walls and symmetry planes) under the reference drive, over the run;
+        ``retarded``: each neighbour's pressure arriving a travel time d/c late (cloud_reference.retarded_cloud)."""
         lq, cfg, g = self.liquid, self.cfg, self.ginfo
         drv = self.reference_drive()
         mirrors = [(i // 2, (g.lo, g.hi)[i % 2][i // 2]) for i, code in enumerate(g.sides) if code in (1, 2)]
@@ -370,7 +377,8 @@ class NucleiModule:
         if cfg.reference_field == ReferenceField.SPHERICAL_WAVE:  # each bubble: the incident wave at its distance
             r = np.linalg.norm(np.asarray(pos, float) - np.asarray(cfg.cloud_center), axis=1)
             p, dp = cloud_reference.spherical_wave_drive(p, dp, r, lq.c, self.case.time.t_end)
-        return cloud_reference.interacting_cloud(pos, R0, pg0, L, p, dp, self.case.time.t_end, mirrors=mirrors)
+        model = cloud_reference.retarded_cloud if retarded else cloud_reference.interacting_cloud
+        return model(pos, R0, pg0, L, p, dp, self.case.time.t_end, mirrors=mirrors)
 
     def reference_ode(self, R0: float, pg0: float) -> tuple[float, float, float, float]:
         """(t_Rmax, R_max, t_min, R_min) of gpucav.bubble's Keller-Herring/Miksis ODE at p_enc = the reference drive."""

@@ -14,6 +14,9 @@ bubbles do not move.  It is what an Euler-Lagrange model on a grid should approa
 spacing; the grid adds the liquid's compressibility between the bubbles (travel times) and smooths the near
 field over the kernel width.
 
+retarded_cloud is the same model with each neighbour's pressure arriving a travel time d/c late (the
+compressible far field between the bubbles; explicit, RK4 at a fixed step).
+
 Cost: one dense solve per right-hand side, so N up to ~10^3 bubbles (the octant of a 250-bubble cloud: 31
 bubbles and 7 images, ~10 s for 6 us on one CPU core).
 """
@@ -132,7 +135,13 @@ def interacting_cloud(pos, R0, pg0, liquid: Liquid, p_inf: Callable[[float], flo
     atol = np.concatenate([np.full(n, 1e-13), np.full(n, 1e-6)])
     sol = solve_ivp(rhs, (0.0, t_end), np.concatenate([R0, np.zeros(n)]), method="RK45", rtol=rtol, atol=atol,
                     max_step=max_step)
-    t, R, U = sol.t, sol.y[:n], sol.y[n:]
+    return _record(sol.t, sol.y[:n], sol.y[n:], R0, pg0, k)
+
+
+def _record(t, R, U, R0, pg0, k) -> dict[str, np.ndarray]:
+    """Per bubble the largest maximum of R and the first minimum after it (R' = 0 by linear interpolation of R'
+    between the stored times), the gas pressure there, and the history."""
+    n = len(R0)
     out = {k_: np.full(n, math.nan) for k_ in ("t_max", "R_max", "t_min", "R_min", "p_peak")}
     for i in range(n):
         u0, u1 = U[i, :-1], U[i, 1:]
@@ -153,4 +162,78 @@ def interacting_cloud(pos, R0, pg0, liquid: Liquid, p_inf: Callable[[float], flo
     return out
 
 
-__all__ = ["Liquid", "image_operators", "influence_matrix", "interacting_cloud", "spherical_wave_drive"]
+def retarded_cloud(pos, R0, pg0, liquid: Liquid, p_inf: Callable[[float], float],
+                   dp_inf: Callable[[float], float], t_end: float, *, mirrors=(), step: float | None = None,
+                   ) -> dict[str, np.ndarray]:
+    """The interacting bubbles of interacting_cloud with the interaction retarded by the travel time: bubble j's
+    (and its images') pressure reaches bubble i a time d_ij / c later,
+
+        p_enc,i(t) = p_inf,i(t) + rho sum_j,images (R_j^2 R_j'' + 2 R_j R_j'^2)(t - d_ij / c) / d_ij,
+
+    the linear-acoustics (compressible far field) form of the same point-bubble model: what a compressible grid
+    carries between resolved-apart nuclei, where the incompressible model lets it arrive at once.  Since every
+    neighbour term comes from the past, each bubble's Keller-Miksis equation is explicit in its own R''; RK4 at a
+    fixed ``step`` with the history of q_j = R_j^2 R_j'' + 2 R_j R_j'^2 at the steps, interpolated linearly at
+    t - d/c (for the octant of bubble_cloud_collapse R_max and the collapse time agree to 1e-3 um / 1e-3 us
+    between 0.5 and 0.25 ns; None: 0.5 ns or the shortest travel time if shorter).  ``step`` must not exceed
+    the shortest travel time (the stages would read the
+    future; an explicit instantaneous coupling is unstable for a dense cloud: the neighbours' added mass exceeds
+    the bubble's own).  A non-finite or non-positive radius ends the history there.  Returns what
+    interacting_cloud returns."""
+    pos = np.asarray(pos, float).reshape(-1, 3)
+    R0 = np.asarray(R0, float)
+    pg0 = np.asarray(pg0, float)
+    n = len(R0)
+    L = liquid
+    rho, c, mu, k = L.rho, L.c, L.mu, L.k
+    ii, jj, dd = [], [], []
+    scale = 1e-12 * max(float(np.abs(pos).max()), 1e-300)
+    for s, o in image_operators(list(mirrors)):
+        d = np.linalg.norm(pos[:, None, :] - (pos * s + o)[None, :, :], axis=2)
+        i_, j_ = np.nonzero(d > scale)
+        ii.append(i_), jj.append(j_), dd.append(d[i_, j_])
+    ii, jj, dd = np.concatenate(ii), np.concatenate(jj), np.concatenate(dd)
+    lag = dd / c
+    if step is None:
+        step = min(0.5e-9, float(lag.min())) if len(lag) else 0.5e-9
+    if len(lag) and lag.min() < step:
+        raise ValueError(f"step: {step} s exceeds the shortest travel time {lag.min():.3g} s between bubbles")
+    m = int(math.ceil(t_end / step))
+    Q = np.zeros((m + 2, n))
+
+    def interaction(t):
+        x = np.maximum((t - lag) / step, 0.0)
+        i0 = np.floor(x).astype(int)
+        fr = x - i0
+        q = Q[i0, jj] * (1.0 - fr) + Q[np.minimum(i0 + 1, m + 1), jj] * fr
+        return rho * np.bincount(ii, weights=q / dd, minlength=n)
+
+    def accel(t, R, U):
+        pg = pg0 * (R0 / R) ** (3.0 * k)
+        pB = pg + L.pv - 2.0 * L.sigma / R - 4.0 * mu * U / R
+        dpB = -3.0 * k * pg * U / R + 2.0 * L.sigma * U / R**2 + 4.0 * mu * U**2 / R**2
+        b = ((1.0 + U / c) * (pB - p_inf(t) - interaction(t)) / rho - 1.5 * (1.0 - U / (3.0 * c)) * U**2
+             + R / (rho * c) * (dpB - dp_inf(t)))
+        return b / ((1.0 - U / c) * R + 4.0 * mu / (rho * c))
+
+    R, U = R0.copy(), np.zeros(n)
+    Rh, Uh = [R.copy()], [U.copy()]
+    h, t = step, 0.0
+    for s_ in range(m):
+        a1 = accel(t, R, U)
+        Q[s_] = R**2 * a1 + 2.0 * R * U**2
+        a2 = accel(t + 0.5 * h, R + 0.5 * h * U, U + 0.5 * h * a1)
+        a3 = accel(t + 0.5 * h, R + 0.5 * h * (U + 0.5 * h * a1), U + 0.5 * h * a2)
+        a4 = accel(t + h, R + h * (U + 0.5 * h * a2), U + h * a3)
+        R = R + h / 6.0 * (U + 2.0 * (U + 0.5 * h * a1) + 2.0 * (U + 0.5 * h * a2) + (U + h * a3))
+        U = U + h / 6.0 * (a1 + 2.0 * a2 + 2.0 * a3 + a4)
+        t += h
+        if not (np.all(np.isfinite(R)) and np.all(R > 0) and np.all(np.isfinite(U))):
+            break
+        Rh.append(R.copy())
+        Uh.append(U.copy())
+    T = np.arange(len(Rh)) * h
+    return _record(T, np.array(Rh).T, np.array(Uh).T, R0, pg0, k)
+
+
+__all__ = ["Liquid", "image_operators", "influence_matrix", "interacting_cloud", "retarded_cloud", "spherical_wave_drive"]

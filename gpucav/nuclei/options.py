@@ -191,6 +191,9 @@ class NucleiConfig:
     # acoustics (cases/bubble_cloud_collapse.py), the drive that arrives at the cloud
     reference_driving: DrivingPressure | None = None
     reference_field: ReferenceField = ReferenceField.UNIFORM  # report 'cloud': see ReferenceField
+    # report 'cloud': also the same nuclei as interacting bubbles whose interaction arrives a travel time d/c late
+    # (cloud_reference.retarded_cloud; keys shell{k}_*_retarded; up to 1000 nuclei; ~10 s for 31 over 6.5 us)
+    retarded_reference: bool = False
     # a nucleus that outgrows the grid becomes resolved gas of the fluid and back (gpucav/nuclei/conversion.py)
     conversion: ConversionConfig | None = None
     report: NucleiReport = NucleiReport.NONE  # extra summary items
