@@ -26,11 +26,12 @@ liquid (``*_interacting``; gpucav/nuclei/cloud_reference.py) each driven by the 
 nuclei; and (``*_retarded``, nuclei.retarded_reference) the interacting bubbles with each neighbour's pressure
 arriving a travel time d/c late, as the compressible grid carries it: the like-for-like reference (at dx = 40 um
 R_max within 0.02 %, collapse times -2.7 / -1.8 / -1.4 % inner -> outer; the incompressible model's inner shell
-grows 13 % larger; tests/test_nuclei_cloud.py).  ``--param compensate=false`` puts p_inf(t) itself on the faces (the focused dip; the references are then
-not like-for-like).
+grows 13 % larger; tests/test_nuclei_cloud.py).  ``--param compensate=false`` puts p_inf(t) itself on the faces
+(the focused dip; the references are then not like-for-like).
 
 CPU-small: the defaults (dx = 40 um, 15^3 cells).  GPU: ``--param dx=5e-6`` (116^3 cells, dx / R_max ~ 1) or
-``--param dx=10e-6``; ``--param bubbles=2000 --param cloud_radius=464e-6`` for a bigger cloud (delay 1.0 us).
+``--param dx=10e-6``; ``--param bubbles=2000 --param cloud_radius=464e-6`` for a bigger cloud (delay 1.0 us; its
+250 octant nuclei get no ``*_retarded`` keys: that reference runs up to 64 nuclei).
 """
 from __future__ import annotations
 

@@ -17,6 +17,10 @@ from .options import NucleiConfig, NucleiReport, ReferenceField, SizeConfig, Siz
 from .axisym import AxisymmetricNucleiSolver, RzGridInfo
 from .solver import STATE_FIELDS, GridInfo, LiquidProps, NucleiSolver
 
+# report 'cloud': the retarded interacting-bubble reference costs ~N^2 x steps on the host (one CPU core: 31 nuclei
+# 8 s, 125 nuclei 5 min per 6.5 us), so it runs up to this many nuclei; beyond, its keys are absent
+RETARDED_MAX = 64
+
 SIDES = ("x_lo", "x_hi", "y_lo", "y_hi", "z_lo", "z_hi")
 
 
@@ -342,7 +346,7 @@ class NucleiModule:
         act = s.active.numpy()[:n] != 0
         inter = self.interacting_reference(pos[act], R0[act], pg0[act]) if 0 < act.sum() <= 1000 else None
         ret = (self.interacting_reference(pos[act], R0[act], pg0[act], retarded=True)
-               if cfg.retarded_reference and 0 < act.sum() <= 1000 else None)
+               if cfg.retarded_reference and 0 < act.sum() <= RETARDED_MAX else None)
         for k in range(cfg.shells):
             m = (shell == k) & done
             cnt = float((shell == k).sum())

@@ -192,7 +192,7 @@ class NucleiConfig:
     reference_driving: DrivingPressure | None = None
     reference_field: ReferenceField = ReferenceField.UNIFORM  # report 'cloud': see ReferenceField
     # report 'cloud': also the same nuclei as interacting bubbles whose interaction arrives a travel time d/c late
-    # (cloud_reference.retarded_cloud; keys shell{k}_*_retarded; up to 1000 nuclei; ~10 s for 31 over 6.5 us)
+    # (cloud_reference.retarded_cloud; keys shell{k}_*_retarded; up to 64 nuclei: ~8 s for 31 over 6.5 us, cost ~N^2)
     retarded_reference: bool = False
     # a nucleus that outgrows the grid becomes resolved gas of the fluid and back (gpucav/nuclei/conversion.py)
     conversion: ConversionConfig | None = None
