@@ -162,7 +162,8 @@ def test_compensated_drive_inverts_the_sphere_response():
     centre = 0.5 * (p[1:] + p[:-1]) - P0 + T * np.diff(p) / np.diff(t)
     assert np.abs(centre - (driving_pressure(nom, tm + T) - P0)).max() < 20.0
     # and the focusing it undoes: the nominal drive itself on the faces gives the model's centre a dip of
-    # -dp (1/2 + sqrt(1/4 + (pi T / tau)^2)) (the derivative term), ~-180 kPa against -130 kPa
+    # -dp (1/2 + sqrt(1/4 + (pi T / tau)^2)) (the derivative term): -193 kPa against -130 kPa (the grid's centre
+    # under the nominal drive: -193.3 kPa, i.e. -93.3 kPa absolute)
     tt = np.linspace(0.0, 3e-6, 3001)
     raw = driving_pressure(nom, tt - T) - P0 + T * driving_pressure_rate(nom, tt - T)
     assert raw.min() == pytest.approx(-DP * (0.5 + math.hypot(0.5, math.pi * T / TAU)), rel=1e-4)
