@@ -35,6 +35,9 @@ import math
 
 import numpy as np
 import warp as wp
+from taichi.lang import impl as ti_impl
+
+import gpucav.kernels.coating.mpm as CK
 
 from .contracts import BlowUp
 from .kernels.coupling import exchange_kernels_for
@@ -122,8 +125,6 @@ class HostExchange:
 
 def taichi_as_warp(nd, dtype, shape: tuple[int, ...], device: str):
     """A Warp array over the memory of Taichi ndarray ``nd`` (no copy, no ownership: keep ``nd`` alive)."""
-    from taichi.lang import impl as ti_impl  # lazy, as in DeviceExchange: fluid-only runs never import Taichi
-
     try:
         ptr = int(ti_impl.get_runtime().prog.get_ndarray_data_ptr_as_int(nd.arr))
     except AttributeError as e:  # a Taichi without this entry point: the host path is used
@@ -139,10 +140,6 @@ class DeviceExchange:
     mode = "device"
 
     def __init__(self, fluid, coating):
-        import gpucav.kernels.coating.mpm as CK  # a coating exists: Taichi is imported already
-        from taichi.lang import impl as ti_impl
-
-        self._ck = CK
         sv = fluid.solver
         wall = fluid.wall
         if wall is None:
@@ -226,7 +223,7 @@ class DeviceExchange:
         if not (self.two_way and self.apply):
             return  # one-way: the wall stays rigid (its velocity array stays zero)
         mpm = self.mpm
-        self._ck.gather(mpm.top_dev, mpm.x, mpm.v, mpm.top_out, mpm.dim)
+        CK.gather(mpm.top_dev, mpm.x, mpm.v, mpm.top_out, mpm.dim)
         out = fluid.solver.boundaries.wall_v[self.side]
         if self.dim3:
             wp.launch(self.k.surface_velocity_map, dim=self.shape, device=self.device,
@@ -243,7 +240,7 @@ class DeviceExchange:
         coating._p_centre = float(mpm.pmap.to_numpy()[0, 0] if self.dim3 else mpm.ptab.to_numpy()[0])
         if not self.dim3 and self.two_way and self.top.shape[0] > 1:
             self.bad.zero_()
-            self._ck.gather(mpm.top_dev, mpm.x, mpm.v, mpm.top_out, mpm.dim)
+            CK.gather(mpm.top_dev, mpm.x, mpm.v, mpm.top_out, mpm.dim)
             wp.launch(self.k.count_unsorted, dim=self.top.shape[0] - 1, device=self.device,
                       inputs=[self.top], outputs=[self.bad])
             if int(self.bad.numpy()[0]):

@@ -20,6 +20,7 @@ from typing import Any, Callable
 
 import numpy as np
 
+from .bem.adapter import make_module as make_bem
 from .bubble.adapter import make_module as make_bubble
 from .coating.adapter import make_module as make_coating
 from .config import Case
@@ -271,8 +272,6 @@ def build_simulation(case: Case, device: Any, exchange: str | None = None) -> Si
             nuclei.couple(fluid)  # source hook in place before the first step (a restart's first step needs it)
         modules.append(nuclei)
     if case.bem is not None:
-        from .bem.adapter import make_module as make_bem  # lazy: the BEM's scipy imports cost every run
-
         bem = make_bem(case, device)
         modules.append(bem)
     if case.coating is not None:

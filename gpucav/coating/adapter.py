@@ -14,6 +14,7 @@ import numpy as np
 from ..contracts import WallLoad
 from .options import Bottom, CoatingConfig, Coupling, Geometry, LoadSource
 from .plots import plot_fields, plot_pit_history, plot_profile, plot_residual_profile
+from .solver import CoatingMPM
 
 
 class CoatingModule:
@@ -24,8 +25,6 @@ class CoatingModule:
     def __init__(self, case, device):
         self.case = case
         self.cfg: CoatingConfig = case.coating
-        from .solver import CoatingMPM  # lazy: Taichi is imported only by runs with a coating
-
         self.mpm = CoatingMPM(self.cfg, device, precision=case.precision.value)
         self.axisym = self.cfg.geometry == Geometry.AXISYMMETRIC
         per = "/m" if self.cfg.geometry == Geometry.PLANAR else ""
