@@ -13,7 +13,10 @@ python3 -c "import mpi4py" 2>/dev/null || python3 -m pip install -q --no-deps .g
 export PYTHONPATH=$PWD:${PYTHONPATH:-} MPIR_CVAR_CH4_PROGRESS_THROTTLE=1
 python3 -c "import gpucav.kernels" 2>/dev/null || { ln -sfn ../kernels gpucav/kernels; ln -sfn ../cases gpucav/case_files; }
 DEV=${DEV:-cuda}  # DEV=cpu: the same comparison on CPU ranks
-MPIEXEC=$(python3 -c "import shutil,sys,os; print(shutil.which('mpiexec') or os.path.join(os.path.dirname(sys.executable),'mpiexec'))")
+# the MPICH wheel's launcher (beside the interpreter) first: a system Open MPI mpiexec on PATH would start
+# singleton ranks of the MPICH-linked mpi4py (and refuses root)
+MPIEXEC=$(python3 -c "import shutil,sys,os; p=os.path.join(os.path.dirname(sys.executable),'mpiexec'); print(p if os.path.exists(p) else shutil.which('mpiexec'))")
+echo "mpiexec: $MPIEXEC ($($MPIEXEC --version 2>&1 | head -1))"
 S="--set output.plots=false --set output.samples=5 --set output.checkpoints=1"
 for c in "tests/data/mpi_nuclei_stream.py" "bubble_cloud_collapse --set time.t_end=5e-7"; do
   name=$(basename "${c%% *}" .py)
