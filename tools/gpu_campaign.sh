@@ -47,7 +47,8 @@ E)  # the coating's CUDA failure (which kernel, legacy too?), then the re-runs o
   TAIL=3 step diag_new_rz64 60 $CD --geometry axisymmetric --precision float64
   TAIL=3 step diag_new_rz64_debug 90 $CD --geometry axisymmetric --precision float64 --debug
   TAIL=3 step diag_legacy_rz64 60 $CD --geometry axisymmetric --precision float64 --solver legacy
-  TAIL=3 step diag_new_pl32 60 $CD --geometry planar --precision float32
+  TAIL=3 step diag_new_rz32 60 $CD --geometry axisymmetric --precision float32
+  TAIL=3 step diag_new_pl64 60 $CD --geometry planar --precision float64
   TAIL=3 step diag_new_rz64_noopt 60 $CD --geometry axisymmetric --precision float64 --init advanced_optimization=false
   TAIL=3 step diag_new_3d64 60 $CD --geometry 3d --precision float64
   TAIL=8 step par_coating_3d 90 $PT tests/test_gpu_parity_coating.py -k 3d
