@@ -3,7 +3,14 @@ from __future__ import annotations
 
 import os
 
-import pytest
+# Before anything imports numpy: its AVX-512 (x86-64-v4) kernels round exp/log/pow... differently in the last
+# bit from the AVX2 ones, and that moves the float64 goldens (tests/golden, made on AVX2 hosts) by 1e-11 and
+# flips threshold counters (rayleigh_collapse_compressible: 125 vs 118 alpha floors on an AVX-512 host).  With
+# these dispatch targets off, every x86-64 host computes what the goldens' host did; tools/regolden.py does
+# the same.  Subprocesses (`gpucav run`, mpiexec) inherit it.
+os.environ.setdefault("NPY_DISABLE_CPU_FEATURES", "X86_V4 AVX512_ICL AVX512_SPR")
+
+import pytest  # noqa: E402
 
 os.environ.setdefault("MPLBACKEND", "Agg")
 

@@ -11,9 +11,13 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
 import time
 from pathlib import Path
+
+# the numpy dispatch of the test suite (tests/conftest.py says why): set before numpy is imported
+os.environ.setdefault("NPY_DISABLE_CPU_FEATURES", "X86_V4 AVX512_ICL AVX512_SPR")
 
 from gpucav import __version__, cases
 from gpucav.device import select

@@ -25,6 +25,18 @@ log = logging.getLogger(__name__)
 VOLUME_EVERY = 10  # report 'wall_collapse': gas volume recorded every this many fluid steps [-]
 
 
+def _volume_varies(v, eps: float) -> bool:
+    """Whether a gas-volume history has a minimum worth a time: not when two or more finite samples agree to
+    1000 eps of the run's float type (a gas filling a closed domain, as in sod, keeps its volume to
+    round-off, and the arg-min of round-off is noise: CUDA's and the CPU's differ); one finite sample (a
+    fluid phase that starts at a hand-off just before the end) is its own minimum."""
+    v = np.asarray(v, dtype=float)
+    v = v[np.isfinite(v)]
+    if v.size < 2:
+        return v.size == 1
+    return float(v.max() - v.min()) > 1000.0 * eps * float(np.abs(v).max())
+
+
 class FluidModule:
     """Adapter around FluidSolver: double-buffered state, wall maps, probes, checks, checkpoints."""
 
@@ -36,6 +48,7 @@ class FluidModule:
         self.solver = FluidSolver(self.cfg, precision=case.precision.value, driving=case.driving, device=dev)
         self.state = self.solver.initial_state()
         self.spare = self.solver.new_state()
+        self._eps = float(np.finfo(self.solver.np_real).eps)
         side = wall_side(self.cfg)
         p_ref = self.cfg.probes.impulse_reference
         p_ref = case.driving.p0 if p_ref is None else p_ref
@@ -270,7 +283,7 @@ class FluidModule:
                 if peaks:
                     out["t_jet_impact"] = (float(tt[peaks[0]]), "s")
                     out["wall_center_peak_count"] = (float(len(peaks)), "1")
-        if self.gas and "fluid_gas_volume" in series and np.isfinite(series["fluid_gas_volume"]).any():
+        if self.gas and "fluid_gas_volume" in series and _volume_varies(series["fluid_gas_volume"], self._eps):
             k = int(np.nanargmin(series["fluid_gas_volume"]))
             out["t_min_volume"] = (float(series["t"][k]), "s")
             out["R_eq_min"] = (float(series["fluid_R_eq"][k]), "m")
@@ -311,7 +324,7 @@ class FluidModule:
             th, pm, rm = np.asarray(self.wall_max_history, dtype=float).reshape(-1, 3).T
             tv, vv = np.asarray(self.gas_volume_history, dtype=float).reshape(-1, 2).T
             out.update(collapse_peaks(th, pm, rm, tv, vv))
-            if vv.size:  # the volume minimum from every 10th step, not from the (possibly sparse) output samples
+            if _volume_varies(vv, self._eps):  # the minimum from every 10th step, not from the (sparse) samples
                 k = int(np.argmin(vv))
                 out["t_min_volume"] = (float(tv[k]), "s")
                 v = float(vv[k])  # as equivalent_radius(): a sphere's radius in r-z / 3D, the area per length in 2D

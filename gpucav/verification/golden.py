@@ -56,8 +56,17 @@ def tolerance_for(key: str, has_coating: bool = False) -> Tolerance:
 
 
 #: A CUDA run against the CPU float64 golden (tests/test_gpu_parity*.py): (kind, key pattern, tolerance).
+_EVENTS = r"^fluid_(alpha|pressure|mass)_floor_count$|^fluid_relax_not_converged_count$"
+_EVENTS_TOL = Tolerance(
+    "gpu-events", 0.25, 8.0,
+    "counted threshold events (a floor applied, a relaxation stalled): cells that sit at a floor (an alpha "
+    "clipped to alpha_min stays there) cross it or not on last-bit differences, so nvcc's FMA contraction "
+    "flips single events where every value agrees to 1e-10; measured 118 vs 125 alpha floors (+6 %) on "
+    "rayleigh_collapse_compressible (H200, e7500bb). 25 % or 8 events: the run took the same path in bulk")
+
 GPU_TOLERANCES: dict[str, list[tuple[str, str | None, Tolerance]]] = {
     "float64": [
+        ("events", _EVENTS, _EVENTS_TOL),
         ("count", TOLERANCES[0][1], Tolerance("count", 0.0, 0.0, "the same float64 arithmetic takes the same path")),
         ("default", None, Tolerance(
             "gpu-float64", 1e-7, 1e-300,
@@ -66,6 +75,7 @@ GPU_TOLERANCES: dict[str, list[tuple[str, str | None, Tolerance]]] = {
             "that to ~1e-10..1e-9 (1e-7 leaves room for the steep collapse cases)")),
     ],
     "float32": [
+        ("events", _EVENTS, _EVENTS_TOL),
         ("count", TOLERANCES[0][1], Tolerance(
             "count-float32", 0.05, 1.0,
             "dt comes from the float32 CFL reduction, so the step count may differ by one")),
