@@ -45,18 +45,18 @@ C)  # carry .gpu/mpi for the MPI step
 E)  # the coating's CUDA failure (which kernel, legacy too?), then the re-runs of session 6's first campaigns
   CD="python3 tools/coating_cuda_diag.py"
   TAIL=3 step diag_new_rz64 60 $CD --geometry axisymmetric --precision float64
-  TAIL=3 step diag_new_rz64_debug 90 $CD --geometry axisymmetric --precision float64 --debug
   TAIL=3 step diag_legacy_rz64 60 $CD --geometry axisymmetric --precision float64 --solver legacy
   TAIL=3 step diag_new_rz32 60 $CD --geometry axisymmetric --precision float32
   TAIL=3 step diag_new_pl64 60 $CD --geometry planar --precision float64
-  TAIL=3 step diag_new_rz64_noopt 60 $CD --geometry axisymmetric --precision float64 --init advanced_optimization=false
-  TAIL=3 step diag_new_3d64 60 $CD --geometry 3d --precision float64
+  TAIL=3 step diag_new_rz64_debug 90 $CD --geometry axisymmetric --precision float64 --debug
   TAIL=8 step par_coating_3d 90 $PT tests/test_gpu_parity_coating.py -k 3d
-  [[ -d .gpu/mpi ]] || { mkdir -p .gpu; ln -sfn ../../.gpu/mpi .gpu/mpi; }
-  TAIL=16 step mpi_gpu 150 bash tools/mpi_nuclei_gpu.sh
   PT="python3 -m pytest -q -m gpu -p no:cacheprovider --tb=short -rf"
   TAIL=14 step par_fluid 200 $PT tests/test_gpu_parity.py
+  [[ -d .gpu/mpi ]] || { mkdir -p .gpu; ln -sfn ../../.gpu/mpi .gpu/mpi; }
+  TAIL=16 step mpi_gpu 150 bash tools/mpi_nuclei_gpu.sh
   TAIL=10 step bench_nuclei 150 $G bench nuclei --device cuda --arg n=256 --arg "nuclei=[10000,100000,1000000,10000000]" --json "$OUT/bench_nuclei.json"
+  TAIL=3 step diag_new_rz64_noopt 60 $CD --geometry axisymmetric --precision float64 --init advanced_optimization=false
+  TAIL=3 step diag_new_3d64 60 $CD --geometry 3d --precision float64
   ;;
 D)  # long validation runs (issues 13, 14, 17); each keeps its summary under /tmp/runs
   TAIL=10 step fig07_study 280 python3 tools/fig07_grid_study.py --cells 128 256 --device cuda --state tests/data/fig07_bem_handoff_nodes.npz --out /tmp/runs/fig07_study
