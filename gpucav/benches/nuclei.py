@@ -28,7 +28,8 @@ nuclei_part_s; ``extra_fluid_steps`` = (coupled - fluid) / fluid (target at 10^6
 ``collapsed_fraction``, ``minimum_fraction`` (any minimum of R in the window), ``collapse_R_max_over_R_min``
 (median over the window's collapses), ``substeps_mean`` / ``substeps_max`` (Dormand-Prince tries per nucleus and
 flow step in the window), ``cap_hits``, the window's dt and which limit set it, the void fraction (mean and max of
-the deposited field) at the end.  Each row is also printed to stderr as soon as it is done.
+the deposited field) at the end.  Each row is also printed to stderr as soon as it is done; a count that blows
+up gets a row {nuclei, error} and the other counts still run.
 
 Run: ``python -m gpucav.cli bench nuclei --device cuda --arg n=256 --arg nuclei=[10000,100000,1000000,10000000]``
 (CPU smoke: ``--device cpu --arg n=16 --arg nuclei=[100] --arg steps=4``).
@@ -44,6 +45,7 @@ import time
 import numpy as np
 import warp as wp
 
+from ..contracts import BlowUp
 from ..config import Case, LiquidConfig, OutputConfig, Precision, TimeConfig
 from ..fluid.adapter import make_module as make_fluid
 from ..fluid.options import AxisConfig, Boundary, BoundaryConfig, FluidConfig, Geometry, InitialConfig, MaterialConfig, RegionState
@@ -128,80 +130,90 @@ def run_bench(device, nuclei=(10**4, 10**5, 10**6, 10**7), n: int = 256, steps: 
            "isolated_median_collapse_s": t_collapse, "rows": []}
     t_fluid = _fluid_only(case0, device, dev, steps)  # independent of the count
     for count in counts:
-        case = bench_case(n, count, precision, kernel_width, R_median, ln_sigma, p_eq)
-        fl = make_fluid(case, device)
-        nu = make_nuclei(case, device)
-        nu.couple(fl)  # as build_simulation: the source hook is in place before the first step
-        s = nu.solver
-        t = 0.0
-        lead = 0
-
-        def coupled_step(t):
-            lim = nu.max_dt(t)  # the coupled limit (nuclei.step_limit), as the run loop takes it
-            dt = min(fl.max_dt(t), lim)
-            fl.step(t, dt)
-            return dt, lim
-
-        # lead-in (untimed; the first step compiles): up to steps / 2 steps before the isolated median collapse
-        dt = min(fl.max_dt(t), nu.max_dt(t))
-        while lead == 0 or t + 0.5 * steps * dt < t_collapse:
-            dt = coupled_step(t)[0]
-            nu.sample_fluid(fl)
-            nu.step(t, dt)
-            nu.deposit(fl)
-            t += dt
-            lead += 1
-        ext0 = s.ext.numpy()[: s.used].copy()
-        t_w0, caps0 = t, nu.cap_hits
-        t_fl_src = tn = 0.0
-        sub_sum, sub_max, dts, lims = 0.0, 0, [], []
-        for _ in range(steps):
-            _sync(dev)
-            a = time.perf_counter()
-            dt, lim = coupled_step(t)
-            _sync(dev)
-            b = time.perf_counter()
-            nu.sample_fluid(fl)
-            nu.step(t, dt)
-            nu.deposit(fl)
-            _sync(dev)
-            c = time.perf_counter()
-            t_fl_src += b - a
-            tn += c - b
-            t += dt
-            dts.append(dt)
-            lims.append(lim)
-            sub = s.substeps.numpy()[: s.used][s.active.numpy()[: s.used] != 0]  # (outside the timed parts)
-            sub_sum += float(sub.sum())
-            sub_max = max(sub_max, int(sub.max()) if len(sub) else 0)
-        tn /= steps
-        t_fl_src /= steps
-        ext = s.ext.numpy()[: s.used]
-        act = s.active.numpy()[: s.used] != 0
-        m = max(int(act.sum()), 1)
-        collapsed = act & (ext[:, 4] != 0) & (ext[:, 2] > t_w0) & (ext[:, 2] <= t * (1 + 1e-12))
-        minima = act & (ext[:, 5] > ext0[:, 5])
-        field = s.field.numpy()[0]
-        row = {"nuclei": count, "fluid_step_s": t_fluid, "coupled_step_s": t_fl_src + tn,
-               "fluid_with_sources_s": t_fl_src, "nuclei_part_s": tn,
-               "nuclei_steps_per_s": count / tn if tn > 0 else math.nan,
-               "extra_fluid_steps": (t_fl_src + tn - t_fluid) / t_fluid,
-               "lead_in_steps": lead, "window_s": [t_w0, t], "dt_s": [min(dts), max(dts)],
-               "nuclei_limit_s": [min(lims), max(lims)],
-               "dt_set_by_nuclei": sum(d >= x for d, x in zip(dts, lims)) / steps,
-               "collapsed_fraction": float(collapsed.sum()) / m, "collapse_target_met": bool(collapsed.sum() >= 0.01 * m),
-               "minimum_fraction": float(minima.sum()) / m,
-               "collapse_R_max_over_R_min": float(np.median(ext[collapsed, 1] / ext[collapsed, 3])) if collapsed.any()
-               else math.nan,
-               "substeps_mean": sub_sum / (steps * m), "substeps_max": sub_max,
-               "cap_hits": nu.cap_hits - caps0, "void_fraction_mean": float(field.mean()),
-               "void_fraction_max": float(field.max())}
-        if count == 10**6:
-            row["target_met"] = bool(row["extra_fluid_steps"] <= 1.0)
+        try:
+            row = _one_count(device, dev, n, count, steps, precision, kernel_width, R_median, ln_sigma, p_eq,
+                             t_collapse, t_fluid)
+        except BlowUp as e:  # keep the other counts' rows (the bench's purpose is the table)
+            row = {"nuclei": count, "error": str(e)}
         out["rows"].append(row)
         print(json.dumps(row), file=sys.stderr, flush=True)
-        del fl, nu, s
     return out
+
+
+def _one_count(device, dev, n, count, steps, precision, kernel_width, R_median, ln_sigma, p_eq, t_collapse,
+               t_fluid) -> dict:
+    case = bench_case(n, count, precision, kernel_width, R_median, ln_sigma, p_eq)
+    fl = make_fluid(case, device)
+    nu = make_nuclei(case, device)
+    nu.couple(fl)  # as build_simulation: the source hook is in place before the first step
+    s = nu.solver
+    t = 0.0
+    lead = 0
+
+    def coupled_step(t):
+        lim = nu.max_dt(t)  # the coupled limit (nuclei.step_limit), as the run loop takes it
+        dt = min(fl.max_dt(t), lim)
+        fl.step(t, dt)
+        return dt, lim
+
+    # lead-in (untimed; the first step compiles): up to steps / 2 steps before the isolated median collapse
+    dt = min(fl.max_dt(t), nu.max_dt(t))
+    while lead == 0 or t + 0.5 * steps * dt < t_collapse:
+        dt = coupled_step(t)[0]
+        nu.sample_fluid(fl)
+        nu.step(t, dt)
+        nu.deposit(fl)
+        t += dt
+        lead += 1
+    ext0 = s.ext.numpy()[: s.used].copy()
+    t_w0, caps0 = t, nu.cap_hits
+    t_fl_src = tn = 0.0
+    sub_sum, sub_max, dts, lims = 0.0, 0, [], []
+    for _ in range(steps):
+        _sync(dev)
+        a = time.perf_counter()
+        dt, lim = coupled_step(t)
+        _sync(dev)
+        b = time.perf_counter()
+        nu.sample_fluid(fl)
+        nu.step(t, dt)
+        nu.deposit(fl)
+        _sync(dev)
+        c = time.perf_counter()
+        t_fl_src += b - a
+        tn += c - b
+        t += dt
+        dts.append(dt)
+        lims.append(lim)
+        sub = s.substeps.numpy()[: s.used][s.active.numpy()[: s.used] != 0]  # (outside the timed parts)
+        sub_sum += float(sub.sum())
+        sub_max = max(sub_max, int(sub.max()) if len(sub) else 0)
+    tn /= steps
+    t_fl_src /= steps
+    ext = s.ext.numpy()[: s.used]
+    act = s.active.numpy()[: s.used] != 0
+    m = max(int(act.sum()), 1)
+    collapsed = act & (ext[:, 4] != 0) & (ext[:, 2] > t_w0) & (ext[:, 2] <= t * (1 + 1e-12))
+    minima = act & (ext[:, 5] > ext0[:, 5])
+    field = s.field.numpy()[0]
+    row = {"nuclei": count, "fluid_step_s": t_fluid, "coupled_step_s": t_fl_src + tn,
+           "fluid_with_sources_s": t_fl_src, "nuclei_part_s": tn,
+           "nuclei_steps_per_s": count / tn if tn > 0 else math.nan,
+           "extra_fluid_steps": (t_fl_src + tn - t_fluid) / t_fluid,
+           "lead_in_steps": lead, "window_s": [t_w0, t], "dt_s": [min(dts), max(dts)],
+           "nuclei_limit_s": [min(lims), max(lims)],
+           "dt_set_by_nuclei": sum(d >= x for d, x in zip(dts, lims)) / steps,
+           "collapsed_fraction": float(collapsed.sum()) / m, "collapse_target_met": bool(collapsed.sum() >= 0.01 * m),
+           "minimum_fraction": float(minima.sum()) / m,
+           "collapse_R_max_over_R_min": float(np.median(ext[collapsed, 1] / ext[collapsed, 3])) if collapsed.any()
+           else math.nan,
+           "substeps_mean": sub_sum / (steps * m), "substeps_max": sub_max,
+           "cap_hits": nu.cap_hits - caps0, "void_fraction_mean": float(field.mean()),
+           "void_fraction_max": float(field.max())}
+    if count == 10**6:
+        row["target_met"] = bool(row["extra_fluid_steps"] <= 1.0)
+    del fl, nu, s
+    return row
 
 
 __all__ = ["run_bench", "bench_case", "isolated_collapse_time"]
