@@ -10,6 +10,18 @@ Relaxation (Saurel, Petitpas & Berry 2009, with their total-energy correction), 
    shortened to keep v_m inside its admissible bracket (0, 1/(alpha rho)_m); at most ``iters``
    iterations (non-converged cells are counted and keep their pre-relaxation alpha); converged means
    |dp| <= tol (|p| + |p_hat| + 1) or |dp| below the round-off floor 8 eps K_mix of the float type;
+   in float32 (eps > 1e-10; float64 runs keep exactly the tests above, bitwise) two changes:
+   - the upper end of the bracket, (alpha rho)_m v_m < 1, is not tested: it follows from the other phases'
+     lower ends and the constraint (a full step keeps sum (alpha rho)_m v_m = 1, which is linear in v), so
+     only round-off can cross it, and in float32 it did every step: with a trace phase at alpha_min = 1e-8
+     (below eps/2 = 6e-8, so the normalised alpha of the other phase is 1.0 and its v = 1/(alpha rho)
+     exactly) any dv > 0 of the dominant phase gave lam = 0 and the cell never moved (36 cells of the
+     CI shock_tube_water_air run, 0 in float64);
+   - converged also needs every phase at p + dp: |p + dp - p_m| <= max(tol (|p| + |p_hat| + 1),
+     8 eps (S_m + |p| + K_mix)), S_m the sum of the magnitudes of the terms of p_m
+     (|P0| + |A mu| + |B mu^2| + |C mu^3| + |G| rho (|e| + |e_ref|)) plus K_m = rho c_m^2: the round-off of
+     p_m and of p.  |dp| alone is blind to a trace phase (its weight in dp is ~alpha_m K_mix / K_m), which
+     float32's looser floor otherwise accepted several % away from p;
 3. alpha_m = (alpha rho)_m v_m normalised to sum 1; p from the mixture EOS and the conserved total
    energy, p = (rho e - sum (alpha rho)_m e_ref,m + sum alpha_m p_ref,m / G_m) / sum alpha_m / G_m,
    floored at the largest p_min of the materials present (counted: the only place energy is not
@@ -87,6 +99,8 @@ def build(real, ns) -> None:
             phat = mixture_pressure(mat, alpha, mass, rhoe)
             p = phat
             done = bool(False)
+            # float32 rules (see the module docstring; float64 keeps the original tests, bitwise)
+            rough = eps > real(1.0e-10)
             for it in range(iters):
                 if not done:
                     smv = zero
@@ -94,6 +108,7 @@ def build(real, ns) -> None:
                     s2 = zero
                     pk = vecM()
                     dk = vecM()
+                    pmag = vecM()
                     for m in range(N):
                         r = one / v[m]
                         e = e0[m] - phat * (v[m] - v0[m])
@@ -103,24 +118,39 @@ def build(real, ns) -> None:
                         c2 = wp.max(c2, real(1.0e-6) * (wp.abs(phat) + one) / r)
                         pk[m] = pm
                         dk[m] = -r * r * c2
+                        if rough:
+                            # sum of the magnitudes of the terms of p_m (P0 + A mu + B mu^2 + C mu^3 + G r (e - e_ref))
+                            # plus K_m = r c^2 (p_m of a v_m rounded to the float type): eps times it is the
+                            # round-off of p_m
+                            amu = wp.abs(r / mat[m, 5] - one)
+                            pmag[m] = (wp.abs(mat[m, 1]) + amu * (wp.abs(mat[m, 2]) + amu * (wp.abs(mat[m, 3])
+                                       + amu * wp.abs(mat[m, 4]))) + wp.abs(g) * r * (wp.abs(e) + wp.abs(mat[m, 6]))
+                                       + r * c2)
                         smv = smv + mass[m] * v[m]
                         s1 = s1 + mass[m] * (p - pm) / dk[m]
                         s2 = s2 + mass[m] / dk[m]
                     dp = (one - smv - s1) / s2
                     lam = one
+                    phases_at_p = bool(True)
                     for m in range(N):
                         dv = (p + dp - pk[m]) / dk[m]
                         if v[m] + dv <= zero:
                             lam = wp.min(lam, real(0.5) * v[m] / (-dv))
-                        if mass[m] * (v[m] + dv) > one:
-                            lam = wp.min(lam, real(0.5) * (one / mass[m] - v[m]) / dv)
+                        if not rough:
+                            if mass[m] * (v[m] + dv) > one:
+                                lam = wp.min(lam, real(0.5) * (one / mass[m] - v[m]) / dv)
+                        else:
+                            # every phase's own pressure at p + dp: to tol, or to the round-off of p_m and of p
+                            if wp.abs(p + dp - pk[m]) > wp.max(tol * (wp.abs(p) + wp.abs(phat) + one), real(8.0) * eps
+                                                               * (pmag[m] + wp.abs(p) + wp.abs(one / s2))):
+                                phases_at_p = False
                     for m in range(N):
                         v[m] = v[m] + lam * (p + dp - pk[m]) / dk[m]
                     p = p + lam * dp
                     # converged: relative change below tol, or below the round-off floor eps * K_mix
                     # (K_mix = -1 / sum (alpha rho)_m / (dp_m/dv) is the mixture bulk modulus)
-                    if lam == one and (wp.abs(dp) <= tol * (wp.abs(p) + wp.abs(phat) + one)
-                                       or wp.abs(dp) <= real(8.0) * eps * wp.abs(one / s2)):
+                    if lam == one and phases_at_p and (wp.abs(dp) <= tol * (wp.abs(p) + wp.abs(phat) + one)
+                                                       or wp.abs(dp) <= real(8.0) * eps * wp.abs(one / s2)):
                         done = True
             if done:
                 s = zero
