@@ -75,7 +75,11 @@ GPU_TOLERANCES: dict[str, list[tuple[str, str | None, Tolerance]]] = {
             "that to ~1e-10..1e-9 (1e-7 leaves room for the steep collapse cases)")),
     ],
     "float32": [
-        ("events", _EVENTS, _EVENTS_TOL),
+        ("events", _EVENTS, Tolerance(
+            "gpu-events-float32", math.inf, math.inf,
+            "reported, not compared: float32 resolves alpha near 1 only to 6e-8, so a trace phase at alpha_min = "
+            "1e-8 is below its resolution and the floors a float64 run counts are not events of a float32 run "
+            "(CPU float32: 0 alpha floors where the float64 golden of rayleigh_collapse_compressible has 118)")),
         ("count", TOLERANCES[0][1], Tolerance(
             "count-float32", 0.05, 1.0,
             "dt comes from the float32 CFL reduction, so the step count may differ by one")),
