@@ -13,9 +13,26 @@ python3 -c "import mpi4py" 2>/dev/null || python3 -m pip install -q --no-deps .g
 export PYTHONPATH=$PWD:${PYTHONPATH:-} MPIR_CVAR_CH4_PROGRESS_THROTTLE=1
 python3 -c "import gpucav.kernels" 2>/dev/null || { ln -sfn ../kernels gpucav/kernels; ln -sfn ../cases gpucav/case_files; }
 DEV=${DEV:-cuda}  # DEV=cpu: the same comparison on CPU ranks
-# the MPICH wheel's launcher (beside the interpreter) first: a system Open MPI mpiexec on PATH would start
-# singleton ranks of the MPICH-linked mpi4py (and refuses root)
-MPIEXEC=$(python3 -c "import shutil,sys,os; p=os.path.join(os.path.dirname(sys.executable),'mpiexec'); print(p if os.path.exists(p) else shutil.which('mpiexec'))")
+# the MPICH wheel's launcher (hydra, in pip's scripts folder or beside the interpreter) before any other: the
+# H100/H200 machines' system mpiexec is Open MPI's, which refuses root and would start singleton ranks of the
+# MPICH-linked mpi4py
+MPIEXEC=$(python3 - <<'PY'
+import os, shutil, subprocess, sys, sysconfig
+cands = [os.path.join(d, "mpiexec") for d in (sysconfig.get_path("scripts"), os.path.dirname(sys.executable),
+                                             os.path.expanduser("~/.local/bin"), "/usr/local/bin")]
+cands.append(shutil.which("mpiexec") or "mpiexec")
+for c in cands:
+    try:
+        v = subprocess.run([c, "--version"], capture_output=True, text=True, timeout=20).stdout
+    except OSError:
+        continue
+    if "HYDRA" in v.upper():
+        print(c)
+        break
+else:
+    print(cands[-1])
+PY
+)
 echo "mpiexec: $MPIEXEC ($($MPIEXEC --version 2>&1 | head -1))"
 S="--set output.plots=false --set output.samples=5 --set output.checkpoints=1"
 for c in "tests/data/mpi_nuclei_stream.py" "bubble_cloud_collapse --set time.t_end=5e-7"; do
