@@ -9,6 +9,9 @@ export PYTHONUNBUFFERED=1
 T0=$(date +%s); BUDGET=${BUDGET:-570}
 python3 -c "import gpucav" 2>/dev/null || python3 -m pip install -q --no-deps --no-build-isolation -e . > "$OUT/pip.log" 2>&1 || tail -5 "$OUT/pip.log"
 python3 -c "import gpucav.kernels" 2>/dev/null || { ln -sfn ../kernels gpucav/kernels; ln -sfn ../cases gpucav/case_files; }
+# scripts under tools/ run with their own folder first on sys.path: the checkout must be on PYTHONPATH too
+# (the check above passes from the current folder even when nothing is installed)
+export PYTHONPATH=$PWD${PYTHONPATH:+:$PYTHONPATH}
 echo "commit $(cat COMMIT 2>/dev/null || git rev-parse --short HEAD 2>/dev/null)"  # COMMIT: a snapshot's
 nvidia-smi --query-gpu=name,memory.total,driver_version --format=csv,noheader
 step() {  # step NAME LIMIT cmd...
@@ -30,7 +33,7 @@ A)
   ;;
 B)
   TAIL=10 step bench_fluid_256 120 $G bench fluid --device cuda --arg n=256 --arg steps=20 --arg graph_steps=16 --json "$OUT/bench_fluid_256.json"
-  [[ -f dedupe_old_kernels/compare_kernels.py ]] && TAIL=4 step dedupe_kernels 120 env PYTHONPATH=$PWD python3 dedupe_old_kernels/compare_kernels.py cuda
+  [[ -f dedupe_old_kernels/compare_kernels.py ]] && TAIL=4 step dedupe_kernels 120 python3 dedupe_old_kernels/compare_kernels.py cuda
   TAIL=14 step gpu_nuclei 200 $PT tests/test_nuclei_coupled.py tests/test_nuclei_conversion.py
   TAIL=10 step bench_nuclei 200 $G bench nuclei --device cuda --arg n=256 --arg "nuclei=[10000,100000,1000000,10000000]" --json "$OUT/bench_nuclei.json"
   ;;
@@ -50,7 +53,7 @@ E)  # the coating's CUDA failure (which kernel, legacy too?), then the re-runs o
   TAIL=3 step diag_new_pl64 60 $CD --geometry planar --precision float64
   TAIL=3 step diag_new_rz64_debug 90 $CD --geometry axisymmetric --precision float64 --debug
   TAIL=8 step par_coating_3d 90 $PT tests/test_gpu_parity_coating.py -k 3d
-  [[ -f dedupe_old_kernels/compare_kernels.py ]] && TAIL=3 step dedupe_kernels 60 env PYTHONPATH=$PWD python3 dedupe_old_kernels/compare_kernels.py cuda
+  [[ -f dedupe_old_kernels/compare_kernels.py ]] && TAIL=3 step dedupe_kernels 60 python3 dedupe_old_kernels/compare_kernels.py cuda
   PT="python3 -m pytest -q -m gpu -p no:cacheprovider --tb=short -rf"
   TAIL=14 step par_fluid 200 $PT tests/test_gpu_parity.py
   [[ -d .gpu/mpi ]] || { mkdir -p .gpu; ln -sfn ../../.gpu/mpi .gpu/mpi; }
