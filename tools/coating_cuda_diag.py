@@ -87,8 +87,8 @@ def main(argv=None) -> int:
         return 0
     except Exception as e:  # noqa: BLE001 - the point is to report it
         tb = traceback.extract_tb(e.__traceback__)
-        ours = [f"{Path(f.filename).name}:{f.lineno} {f.line}" for f in tb if "gpucav" in f.filename
-                or "bench_legacy" in f.filename or "kernels" in f.filename]
+        ours = [f"{Path(f.filename).name}:{f.lineno} {f.line}" for f in tb if "gpucav-site" not in f.filename
+                and any(k in f.filename for k in ("/gpucav/", "/kernels/", "bench_legacy"))]
         print(f"RESULT failed: {label}: {type(e).__name__}: {str(e)[:300]}")
         print("  at: " + " <- ".join(reversed(ours[-4:])))
         return 1
