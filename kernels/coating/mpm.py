@@ -313,6 +313,25 @@ def _fold_node(gm: ti.template(), gv: ti.template(), gd: ti.template(), node, ax
     gd[dst] += gd[src]
 
 
+# _CROSS_OFFLOAD: Taichi (1.7.4) runs a kernel as a serial part plus one task per top-level parallel loop;
+# a local value made in the serial part and read in a loop goes through a global temporary buffer, whose
+# offsets are aligned to the element size for scalars but not for vectors (offload.cpp, allocate_global:
+# a TensorType is appended at the running offset).  A float64 vector placed after an odd number of 4-byte
+# values therefore lands at an offset = 4 mod 8: x86 loads it, CUDA raises CUDA_ERROR_MISALIGNED_ADDRESS
+# (the 2D float64 fold had its sign vector at byte 28: the failure at its launch on the H100, 8dea3e4; the
+# 3D fold's sat at byte 40 by chance).  So no float vector is made before a parallel loop and used inside
+# it; scalars are aligned by Taichi, and the int32 vectors here follow 4-byte values only.
+# tools/coating_tmp_align.py lists every kernel's temporaries and tests/test_coating_tmp_align.py checks it.
+
+
+@ti.func
+def _side_sign(axis: ti.template(), dim: ti.template()):
+    """Mirror of the velocity across a slip outer side: the normal component odd."""
+    sign = ti.Vector([1.0] * dim)
+    sign[axis] = -1.0
+    return sign
+
+
 @ti.func
 def _fold_sign(ipm: ti.template(), axis: ti.template(), dim: ti.template()):
     """Mirror of the velocity across the plane 'axis': the normal component odd; across a
@@ -336,19 +355,21 @@ def fold(gm: ND, gv: ND, gd: ND, ipm: ND, axis: ti.template(), dim: ti.template(
     so its mass, momentum and force receive the ghost's (signed) share.
     """
     g = ipm[GOFF]
-    sign = _fold_sign(ipm, axis, dim)
     n = _grid_n(ipm, dim)
     lo = ti.Vector([0] * dim)
     for d in ti.static(range(axis)):
         lo[d] = g
     hi = n
     hi[axis] = 1
+    # 'sign' is made inside the parallel loop, never before it (see _CROSS_OFFLOAD above)
     if ti.static(dim == 2):
         for i, j in ti.ndrange((lo[0], hi[0]), (lo[1], hi[1])):
+            sign = _fold_sign(ipm, axis, dim)
             for k in ti.static(range(1, 3)):
                 _fold_node(gm, gv, gd, ti.Vector([i, j]), axis, g - k, g + k, sign)
     else:
         for i, j, m in ti.ndrange((lo[0], hi[0]), (lo[1], hi[1]), (lo[2], hi[2])):
+            sign = _fold_sign(ipm, axis, dim)
             for k in ti.static(range(1, 3)):
                 _fold_node(gm, gv, gd, ti.Vector([i, j, m]), axis, g - k, g + k, sign)
 
@@ -357,16 +378,16 @@ def fold(gm: ND, gv: ND, gd: ND, ipm: ND, axis: ti.template(), dim: ti.template(
 def fold_side(gm: ND, gv: ND, gd: ND, ipm: ND, axis: ti.template(), dim: ti.template()):
     """Fold the ghost layers beyond a slip outer side (x or y = W) onto their mirrors."""
     sn = ipm[SIDE_NODE]
-    sign = ti.Vector([1.0] * dim)
-    sign[axis] = -1.0
     hi = _grid_n(ipm, dim)
     hi[axis] = 1
     if ti.static(dim == 2):
         for i, j in ti.ndrange(hi[0], hi[1]):
+            sign = _side_sign(axis, dim)  # inside the loop: see _CROSS_OFFLOAD
             for k in ti.static(range(1, 3)):
                 _fold_node(gm, gv, gd, ti.Vector([i, j]), axis, sn + k, sn - k, sign)
     else:
         for i, j, m in ti.ndrange(hi[0], hi[1], hi[2]):
+            sign = _side_sign(axis, dim)
             for k in ti.static(range(1, 3)):
                 _fold_node(gm, gv, gd, ti.Vector([i, j, m]), axis, sn + k, sn - k, sign)
 
