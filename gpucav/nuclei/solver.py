@@ -86,6 +86,7 @@ class NucleiSolver:
         self.start, self.end = z(wp.int32, self.cell_count + 1), z(wp.int32, self.cell_count + 1)
         self.field = wp.zeros((NFIELD, nz, ny, nx), dtype=f64, device=dev)
         self.maxima = z(wp.int32, 1)
+        self._near = self._lb = None  # deposit's grid masks (cells near a nucleus) and row bounds (first call)
         self.rate = z(f64, 1)
         self.omega = z(f64, 1)  # largest coupled oscillation frequency omega_c after the last step [1/s]
         self.grid_rates = z(f64, 3)  # step_limit 'grid': max |alpha'|, max |alpha''|, max 4 pi rho_R / (1 - alpha)
@@ -178,9 +179,12 @@ class NucleiSolver:
         flow step that led to them (the self-correction relaxes over it)."""
         self.prepare()
         k, c = self.k, self.cfg
-        wp.launch(k.sample_fluid, dim=self.capacity, device=self.device,
-                  inputs=[w, self.field, self.pos, self.active, self.sigma, self.home, self.znorm, 2 * nmat + 3,
-                          2 * nmat, self._lo, self._dx, self._n, self._h, int(c.max_stencil)],
+        # threads in home-cell order (each nucleus samples the same; on a GPU a warp's reads of the fluid then
+        # fall on neighbouring cells instead of 32 random ones)
+        wp.utils.radix_sort_pairs(self.keys, self.order, self.capacity)
+        wp.launch(k.sample_fluid_sorted, dim=self.capacity, device=self.device,
+                  inputs=[self.order, w, self.field, self.pos, self.active, self.sigma, self.home, self.znorm,
+                          2 * nmat + 3, 2 * nmat, self._lo, self._dx, self._n, self._h, int(c.max_stencil)],
                   outputs=[self.p_new, self.u_s, self.gp_s, self.om_s, self.a_s])
         self._correct_sample(dt)
 
@@ -229,8 +233,23 @@ class NucleiSolver:
                   inputs=[self.keys, self.capacity], outputs=[self.start, self.end])
         reach = int(self.maxima.numpy()[0])
         nx, ny, nz = self.grid.cells
-        wp.launch(k.deposit_gather, dim=(nz, ny, nx), device=self.device,
-                  inputs=[self.order, self.start, self.end, self.pos, self.sigma, self.home, self.znorm, self.vol,
+        # lb[c] = nuclei homed in cells below c (exclusive scan of the counts): a row of cells' nuclei at once;
+        # which cells have a nucleus homed within +-reach (x from lb, then two 1D dilations): the gather runs
+        # there only, the other cells get its zeros.  Bitwise deposit_gather's field, without its
+        # (2 reach + 1)^3 cell lookups per cell (an empty cell's were the fixed, grid-sized cost of the deposit)
+        if self._near is None:
+            self._near = [wp.empty((nz, ny, nx), dtype=wp.uint8, device=self.device) for _ in range(2)]
+            self._lb = [wp.empty(self.cell_count + 1, dtype=wp.int32, device=self.device) for _ in range(2)]
+        (na, nb), (cnt, lb) = self._near, self._lb
+        dim = (nz, ny, nx)
+        wp.launch(k.cell_counts, dim=self.cell_count + 1, device=self.device, inputs=[self.start, self.end],
+                  outputs=[cnt])
+        wp.utils.array_scan(cnt, lb, inclusive=False)
+        wp.launch(k.near_mark_x, dim=dim, device=self.device, inputs=[lb, self._n, reach], outputs=[na])
+        wp.launch(k.near_dilate, dim=dim, device=self.device, inputs=[na, self._n, reach, 1], outputs=[nb])
+        wp.launch(k.near_dilate, dim=dim, device=self.device, inputs=[nb, self._n, reach, 2], outputs=[na])
+        wp.launch(k.deposit_gather_near, dim=dim, device=self.device,
+                  inputs=[na, self.order, lb, self.pos, self.sigma, self.home, self.znorm, self.vol,
                           self.vrate, self.force, self.vacc, self._lo, self._dx, self._n, int(self.cfg.max_stencil),
                           reach],
                   outputs=[self.field])

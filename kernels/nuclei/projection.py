@@ -173,6 +173,19 @@ def build(real, ns) -> None:
                        n, smax, p_s, u_s, gp_s, om_s, a_s)
 
     @wp.kernel(module=M, enable_backward=False)
+    def sample_fluid_sorted(order: wp.array(dtype=wp.int32), w: wp.array4d(dtype=real), field: wp.array4d(dtype=f64),
+                            pos: wp.array(dtype=wp.vec3d), active: wp.array(dtype=wp.int32),
+                            sigma: wp.array(dtype=f64), home: wp.array(dtype=wp.vec3i),
+                            znorm: wp.array(dtype=wp.vec3d), ip: int, iu: int, lo: wp.vec3d, dx: wp.vec3d,
+                            n: wp.vec3i, h: wp.vec3i, smax: int,
+                            p_s: wp.array(dtype=f64), u_s: wp.array(dtype=wp.vec3d), gp_s: wp.array(dtype=wp.vec3d),
+                            om_s: wp.array(dtype=wp.vec3d), a_s: wp.array(dtype=f64)):
+        """sample_fluid with thread t sampling nucleus order[t] (the nuclei sorted by home cell): each nucleus
+        computes the same (sample_stencil), neighbouring threads read neighbouring cells."""
+        sample_stencil(order[wp.tid()], w, ip, iu, h, field, 0, wp.vec3i(0, 0, 0), pos, active, sigma, home, znorm,
+                       lo, dx, n, smax, p_s, u_s, gp_s, om_s, a_s)
+
+    @wp.kernel(module=M, enable_backward=False)
     def cell_ranges(keys: wp.array(dtype=wp.int32), count: int, start: wp.array(dtype=wp.int32),
                     end: wp.array(dtype=wp.int32)):
         """start[c]/end[c]: the slice of the sorted keys that holds cell c (cells must be preset to 0/0)."""
@@ -196,6 +209,30 @@ def build(real, ns) -> None:
         if m >= hb - s and m <= hb + s:
             acc += gauss(m, lo, dx, x, sig)
         return acc
+
+    @wp.func(module=M)
+    def gather_one(b: int, gk: int, gj: int, gi: int, pos: wp.array(dtype=wp.vec3d), sigma: wp.array(dtype=f64),
+                   home: wp.array(dtype=wp.vec3i), znorm: wp.array(dtype=wp.vec3d), vol: wp.array(dtype=f64),
+                   vrate: wp.array(dtype=f64), force: wp.array(dtype=wp.vec3d), vacc: wp.array(dtype=f64),
+                   lo: wp.vec3d, dx: wp.vec3d, n: wp.vec3i, smax: int, cvol: f64, a: f64, ar: f64, aa: f64, rr: f64,
+                   fo: wp.vec3d):
+        """Nucleus b's term of the gather into the whole grid's cell (gk, gj, gi), added to the sums (a, ar, aa,
+        rr, fo) (gather_cell and gather_cell_rows: one expression for every gather)."""
+        x = pos[b]
+        sig = sigma[b]
+        hb = home[b]
+        z = znorm[b]
+        gx = axis_share(gi, hb[0], half_width(sig, dx[0], smax), n[0], lo[0], dx[0], x[0], sig)
+        if gx > f64(0.0):
+            gy = axis_share(gj, hb[1], half_width(sig, dx[1], smax), n[1], lo[1], dx[1], x[1], sig)
+            gz = axis_share(gk, hb[2], half_width(sig, dx[2], smax), n[2], lo[2], dx[2], x[2], sig)
+            e = gx * gy * gz / (z[0] * z[1] * z[2]) / cvol
+            a += e * vol[b]
+            ar += e * vrate[b]
+            aa += e * vacc[b]
+            fo = fo + e * force[b]
+            rr += e * deposited_radius(vol[b])
+        return a, ar, aa, rr, fo
 
     @wp.func(module=M)
     def gather_cell(k: int, j: int, i: int, blo: wp.vec3i, order: wp.array(dtype=wp.int32), by_order: int,
@@ -225,20 +262,40 @@ def build(real, ns) -> None:
                         b = t
                         if by_order != 0:
                             b = order[t]
-                        x = pos[b]
-                        sig = sigma[b]
-                        hb = home[b]
-                        z = znorm[b]
-                        gx = axis_share(gi, hb[0], half_width(sig, dx[0], smax), n[0], lo[0], dx[0], x[0], sig)
-                        if gx > f64(0.0):
-                            gy = axis_share(gj, hb[1], half_width(sig, dx[1], smax), n[1], lo[1], dx[1], x[1], sig)
-                            gz = axis_share(gk, hb[2], half_width(sig, dx[2], smax), n[2], lo[2], dx[2], x[2], sig)
-                            e = gx * gy * gz / (z[0] * z[1] * z[2]) / cvol
-                            a += e * vol[b]
-                            ar += e * vrate[b]
-                            aa += e * vacc[b]
-                            fo = fo + e * force[b]
-                            rr += e * deposited_radius(vol[b])
+                        a, ar, aa, rr, fo = gather_one(b, gk, gj, gi, pos, sigma, home, znorm, vol, vrate, force,
+                                                       vacc, lo, dx, n, smax, cvol, a, ar, aa, rr, fo)
+        field[0, k, j, i] = a
+        field[1, k, j, i] = ar
+        field[2, k, j, i] = fo[0]
+        field[3, k, j, i] = fo[1]
+        field[4, k, j, i] = fo[2]
+        field[5, k, j, i] = aa
+        field[6, k, j, i] = rr
+
+    @wp.func(module=M)
+    def gather_cell_rows(k: int, j: int, i: int, order: wp.array(dtype=wp.int32), lb: wp.array(dtype=wp.int32),
+                         pos: wp.array(dtype=wp.vec3d), sigma: wp.array(dtype=f64), home: wp.array(dtype=wp.vec3i),
+                         znorm: wp.array(dtype=wp.vec3d), vol: wp.array(dtype=f64), vrate: wp.array(dtype=f64),
+                         force: wp.array(dtype=wp.vec3d), vacc: wp.array(dtype=f64), lo: wp.vec3d, dx: wp.vec3d,
+                         n: wp.vec3i, smax: int, reach: int, field: wp.array4d(dtype=f64)):
+        """gather_cell on the whole grid with the sorted nuclei of a row of cells taken at once: lb[c] = how many
+        sorted keys are below cell c, so the nuclei homed in cells c0..c1 of one x row are the sorted positions
+        lb[c0] .. lb[c1 + 1] - 1, in (cell, sorted position) order -- gather_cell's nuclei in gather_cell's
+        order, with (2 reach + 1)^2 lookups instead of (2 reach + 1)^3."""
+        cvol = dx[0] * dx[1] * dx[2]
+        a = f64(0.0)
+        ar = f64(0.0)
+        aa = f64(0.0)
+        rr = f64(0.0)
+        fo = wp.vec3d(f64(0.0), f64(0.0), f64(0.0))
+        i0 = wp.max(i - reach, 0)
+        i1 = wp.min(i + reach, n[0] - 1)
+        for kk in range(wp.max(k - reach, 0), wp.min(k + reach, n[2] - 1) + 1):
+            for jj in range(wp.max(j - reach, 0), wp.min(j + reach, n[1] - 1) + 1):
+                row = (kk * n[1] + jj) * n[0]
+                for t in range(lb[row + i0], lb[row + i1 + 1]):
+                    a, ar, aa, rr, fo = gather_one(order[t], k, j, i, pos, sigma, home, znorm, vol, vrate, force,
+                                                   vacc, lo, dx, n, smax, cvol, a, ar, aa, rr, fo)
         field[0, k, j, i] = a
         field[1, k, j, i] = ar
         field[2, k, j, i] = fo[0]
@@ -261,6 +318,58 @@ def build(real, ns) -> None:
         zero = wp.vec3i(0, 0, 0)
         gather_cell(k, j, i, zero, order, 1, start, end, zero, n, pos, sigma, home, znorm, vol, vrate, force, vacc,
                     lo, dx, n, smax, reach, field)
+
+    @wp.kernel(module=M, enable_backward=False)
+    def cell_counts(start: wp.array(dtype=wp.int32), end: wp.array(dtype=wp.int32), cnt: wp.array(dtype=wp.int32)):
+        """cnt[c] = end[c] - start[c], the nuclei homed in cell c (cell_ranges' slices, preset 0/0); its exclusive
+        scan is gather_cell_rows' lb."""
+        c = wp.tid()
+        cnt[c] = end[c] - start[c]
+
+    @wp.kernel(module=M, enable_backward=False)
+    def near_mark_x(lb: wp.array(dtype=wp.int32), n: wp.vec3i, reach: int, near: wp.array3d(dtype=wp.uint8)):
+        """near[k, j, i] = 1 if a cell (k, j, i') with |i' - i| <= reach (clamped to the grid) homes a nucleus,
+        else 0 (lb: cell_counts' exclusive scan): the x pass of the +-reach box test of deposit_gather_near."""
+        k, j, i = wp.tid()
+        row = (k * n[1] + j) * n[0]
+        hit = int(0)
+        if lb[row + wp.min(i + reach, n[0] - 1) + 1] > lb[row + wp.max(i - reach, 0)]:
+            hit = 1
+        near[k, j, i] = wp.uint8(hit)
+
+    @wp.kernel(module=M, enable_backward=False)
+    def near_dilate(src: wp.array3d(dtype=wp.uint8), n: wp.vec3i, reach: int, axis: int,
+                    near: wp.array3d(dtype=wp.uint8)):
+        """near = src dilated by +-reach cells (clamped) along axis 1 (y) or 2 (z): the other passes of the box test."""
+        k, j, i = wp.tid()
+        hit = int(0)
+        if axis == 1:
+            for jj in range(wp.max(j - reach, 0), wp.min(j + reach, n[1] - 1) + 1):
+                if src[k, jj, i] != wp.uint8(0):
+                    hit = 1
+        else:
+            for kk in range(wp.max(k - reach, 0), wp.min(k + reach, n[2] - 1) + 1):
+                if src[kk, j, i] != wp.uint8(0):
+                    hit = 1
+        near[k, j, i] = wp.uint8(hit)
+
+    @wp.kernel(module=M, enable_backward=False)
+    def deposit_gather_near(near: wp.array3d(dtype=wp.uint8), order: wp.array(dtype=wp.int32),
+                            lb: wp.array(dtype=wp.int32), pos: wp.array(dtype=wp.vec3d), sigma: wp.array(dtype=f64),
+                            home: wp.array(dtype=wp.vec3i), znorm: wp.array(dtype=wp.vec3d),
+                            vol: wp.array(dtype=f64), vrate: wp.array(dtype=f64), force: wp.array(dtype=wp.vec3d),
+                            vacc: wp.array(dtype=f64), lo: wp.vec3d, dx: wp.vec3d, n: wp.vec3i, smax: int,
+                            reach: int, field: wp.array4d(dtype=f64)):
+        """deposit_gather, bitwise: gather_cell_rows where near[k, j, i] says that some nucleus is homed within the
+        cell's +-reach box, and zeros elsewhere (there the gather meets no nucleus and writes exactly these
+        zeros, +0.0), without the (2 reach + 1)^3 cell lookups of deposit_gather's every cell."""
+        k, j, i = wp.tid()
+        if near[k, j, i] == wp.uint8(0):
+            for v in range(7):
+                field[v, k, j, i] = f64(0.0)
+            return
+        gather_cell_rows(k, j, i, order, lb, pos, sigma, home, znorm, vol, vrate, force, vacc, lo, dx, n, smax,
+                         reach, field)
 
     @wp.kernel(module=M, enable_backward=False)
     def add_mixture_sources(q: wp.array4d(dtype=real), w: wp.array4d(dtype=real), field: wp.array4d(dtype=f64),
