@@ -71,6 +71,12 @@ def seed_region(region, rng: np.random.Generator) -> tuple[np.ndarray, np.ndarra
     return pos, draw_radii(region.size, len(pos), rng)
 
 
+def field_row(field, v: int) -> np.ndarray:
+    """Row v of a deposited field on the host: of a Warp array only that row crosses (a seventh of the field), else
+    (the MPI root's host stand-in) its .numpy()[v]."""
+    return field[v].numpy() if isinstance(field, wp.array) else field.numpy()[v]
+
+
 def broken_nucleus(s, g, count: int) -> tuple[str, str]:
     """(where, what) of the first broken nucleus of solver ``s`` (or a view shaped like one) on grid ``g``, by the
     kernel's own test (step_nuclei: active, and R non-finite or <= 0, or R' non-finite)."""
@@ -185,7 +191,7 @@ class NucleiModule:
             self.solver.deposit()
             if self.cfg.report == NucleiReport.SOUND_SPEED and math.isnan(self.alpha_layer):
                 i0, i1 = sorted(self._probe_index(k) for k in (0, 1))
-                self.alpha_layer = float(self.solver.field.numpy()[0][:, :, i0: i1 + 1].mean())
+                self.alpha_layer = float(field_row(self.solver.field, 0)[:, :, i0: i1 + 1].mean())
         if self.conversion is not None and fluid is not None:
             self.conversion.after_deposit(fluid)
 
@@ -223,7 +229,7 @@ class NucleiModule:
         share = s.share.numpy()[:n]
         row = {"nuclei_count": float(act.sum()),
                "nuclei_gas_volume": float((share * 4.0 / 3.0 * np.pi * R**3)[act].sum()),
-               "nuclei_void_fraction_max": float(s.field.numpy()[0].max()) if self.cfg.two_way else 0.0,
+               "nuclei_void_fraction_max": float(field_row(s.field, 0).max()) if self.cfg.two_way else 0.0,
                "nuclei_R0": float(R[0]) if n else math.nan,
                "nuclei_collapses": float(ext[:, 5].sum()), "nuclei_cap_hits": float(self.cap_hits),
                "nuclei_R_min_over_R0": float(ext[:, 6].min()) if n else math.nan}
@@ -240,7 +246,7 @@ class NucleiModule:
         w = v.grid.interior(v.w.numpy())
         n = v.nmat
         rho = (w[:n] * w[n:2 * n]).sum(axis=0)
-        liquid = (1.0 - self.solver.field.numpy()[0]) * rho
+        liquid = (1.0 - field_row(self.solver.field, 0)) * rho
         if self.axisymmetric:  # annular cells 2 pi r dr dz
             m = float((liquid * self.ginfo.cell_volumes()).sum())
         else:

@@ -104,6 +104,7 @@ class DistributedNucleiSolver(NucleiSolver):
         self.dec, self.owners, self.box = dec, CellOwners(dec), (blo, bhi)
         self.kb, self.ks = block_kernels_for(real), block_sort_kernels()
         self._buf, self._buf_rows = {}, 0  # the deposit's device work arrays
+        self._ranges = None  # the deposit's start/end per cell of the reach box (zeroed in place each deposit)
         self.count = 0  # slots in use on this rank
         self.broken_total = 0  # broken radii over all ranks in the last step
         self._proto = {name: getattr(self, name).numpy()[:0].copy() for name in MOVING}
@@ -328,8 +329,12 @@ class DistributedNucleiSolver(NucleiSolver):
         elo, ehi = reach_box(self.box, reach, cells)
         en = tuple(ehi[a] - elo[a] for a in range(3))
         ncell = en[0] * en[1] * en[2]
-        start = wp.zeros(ncell + 1, dtype=wp.int32, device=dev)
-        end = wp.zeros(ncell + 1, dtype=wp.int32, device=dev)
+        if self._ranges is None or self._ranges[0].shape[0] != ncell + 1:  # made again only when the reach box changes
+            self._ranges = tuple(wp.zeros(ncell + 1, dtype=wp.int32, device=dev) for _ in range(2))
+        else:
+            for a in self._ranges:
+                a.zero_()
+        start, end = self._ranges
         if m:
             wp.launch(ks.ident_keys, dim=m, device=dev, inputs=[buf["ident"], buf["active"]],
                       outputs=[buf["keys"], buf["values"]])
