@@ -45,6 +45,7 @@ import time
 import numpy as np
 import warp as wp
 
+from ..bubble import BubbleParams, keller_herring_accel
 from ..contracts import BlowUp
 from ..config import Case, LiquidConfig, OutputConfig, Precision, TimeConfig
 from ..fluid.adapter import make_module as make_fluid
@@ -76,8 +77,6 @@ def isolated_collapse_time(case: Case, R0: float) -> float:
     """First minimum of R after its largest maximum of the isolated nucleus R0 released from nuclei.equilibrium_pressure
     into the liquid's pressure (gpucav.bubble's Keller-Miksis ODE, the nuclei kernels' model) [s]."""
     from scipy.integrate import solve_ivp  # noqa: PLC0415  (lazy: scipy only for this estimate)
-
-    from ..bubble import BubbleParams, keller_herring_accel  # noqa: PLC0415
 
     lq, nc = case.liquid, case.nuclei
     pg0 = nc.equilibrium_pressure + 2.0 * lq.surface_tension / R0 - lq.vapor_pressure
