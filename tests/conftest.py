@@ -7,7 +7,8 @@ import os
 # bit from the AVX2 ones, and that moves the float64 goldens (tests/golden, made on AVX2 hosts) by 1e-11 and
 # flips threshold counters (rayleigh_collapse_compressible: 125 vs 118 alpha floors on an AVX-512 host).  With
 # these dispatch targets off, every x86-64 host computes what the goldens' host did; tools/regolden.py does
-# the same.  Subprocesses (`gpucav run`, mpiexec) inherit it.
+# the same.  Subprocesses (`gpucav run`, mpiexec) inherit it.  The names are numpy >= 2.4's (what a fresh
+# install gets); an older numpy only warns about them (hidden ImportWarning) and keeps its AVX-512 kernels.
 os.environ.setdefault("NPY_DISABLE_CPU_FEATURES", "X86_V4 AVX512_ICL AVX512_SPR")
 
 import pytest  # noqa: E402

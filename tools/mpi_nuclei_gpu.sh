@@ -24,7 +24,7 @@ cands.append(shutil.which("mpiexec") or "mpiexec")
 for c in cands:
     try:
         v = subprocess.run([c, "--version"], capture_output=True, text=True, timeout=20).stdout
-    except OSError:
+    except (OSError, subprocess.TimeoutExpired):
         continue
     if "HYDRA" in v.upper():
         print(c)

@@ -61,8 +61,11 @@ _EVENTS_TOL = Tolerance(
     "gpu-events", 0.25, 8.0,
     "counted threshold events (a floor applied, a relaxation stalled): cells that sit at a floor (an alpha "
     "clipped to alpha_min stays there) cross it or not on last-bit differences, so nvcc's FMA contraction "
-    "flips single events where every value agrees to 1e-10; measured 118 vs 125 alpha floors (+6 %) on "
-    "rayleigh_collapse_compressible (H200, e7500bb). 25 % or 8 events: the run took the same path in bulk")
+    "can flip single events where every value agrees to 1e-10. Seen: 118 vs 125 alpha floors (+6 %) on "
+    "rayleigh_collapse_compressible (H200, e7500bb), but that run predates the numpy dispatch setting of "
+    "tests/conftest.py, and a CPU host with numpy's AVX-512 kernels gives the same 125, so the difference "
+    "may not be the GPU's; with the setting all 12 parity cases passed (H100, 8dea3e4). 25 % or 8 events: "
+    "the run took the same path in bulk; tighten once a GPU run shows the counts equal")
 
 GPU_TOLERANCES: dict[str, list[tuple[str, str | None, Tolerance]]] = {
     "float64": [

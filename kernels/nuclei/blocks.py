@@ -1,7 +1,7 @@
 """The nuclei's sampling and deposit on one block of an MPI decomposition (gpucav/nuclei/distributed.py).
 
-The same discrete operations as ``sample_fluid`` and ``deposit_gather`` of projection.py (the same
-functions), term for term and in the same order, so that a block computes bitwise what the whole grid
+The same discrete operations as the one-rank sample and deposit of projection.py, term for term and in
+the same order, so that a block computes bitwise what the whole grid
 computes; they differ only in where the numbers sit:
 
 * indices stay global (kernel weights, folds at the grid's faces and the per-axis normalisers see the
@@ -13,8 +13,11 @@ computes; they differ only in where the numbers sit:
   already sorted by (home cell, ident) with ``start``/``end`` per cell of the block grown by the reach:
   the one-rank order, since one rank's slots are its idents.
 
-Both kernels call projection.py's own loops (``sample_stencil``, ``gather_cell``: the functions that
-``sample_fluid`` and ``deposit_gather`` call), so a change of the arithmetic lands in both.
+``sample_fluid_block`` calls projection.py's ``sample_stencil``, the per-nucleus sampler of the one-rank
+``sample_fluid_sorted``; ``deposit_gather_block`` calls ``gather_cell``, whose per-nucleus term is the
+``gather_one`` that the one-rank deposit (``deposit_gather_near`` / ``gather_cell_rows``) also calls.  So a
+change of the per-nucleus arithmetic lands in both; the loops over the cells' nuclei are two (per cell here,
+per row of cells on one rank) and must keep summing in the same order (tests/test_mpi_nuclei.py is bitwise).
 """
 from __future__ import annotations
 
