@@ -12,7 +12,7 @@ import dataclasses
 import numpy as np
 import warp as wp
 
-from gpucav.benches.nuclei import bench_case
+from gpucav.benches.nuclei import advance_coupled, bench_case
 from gpucav.fluid.adapter import make_module as make_fluid
 from gpucav.fluid.options import Boundary, BoundaryConfig
 from gpucav.nuclei.adapter import make_module as make_nuclei
@@ -32,12 +32,7 @@ def test_near_mask_gather_bitwise_equals_full_gather():
     nu.couple(fl)
     s, t = nu.solver, 0.0
     for _ in range(3):
-        dt = min(fl.max_dt(t), nu.max_dt(t))
-        fl.step(t, dt)
-        nu.sample_fluid(fl)
-        nu.step(t, dt)
-        nu.deposit(fl)
-        t += dt
+        t += advance_coupled(fl, nu, t)
     near = s.field.numpy().copy()
     full = wp.zeros_like(s.field)
     full.fill_(7.0)  # every cell must be written

@@ -22,7 +22,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 import numpy as np  # noqa: E402
 import warp as wp  # noqa: E402
 
-from gpucav.benches.nuclei import bench_case  # noqa: E402
+from gpucav.benches.nuclei import advance_coupled, bench_case  # noqa: E402
 from gpucav.fluid.adapter import make_module as make_fluid  # noqa: E402
 from gpucav.nuclei.adapter import make_module as make_nuclei  # noqa: E402
 
@@ -124,12 +124,7 @@ def main(argv=None):
     nu.couple(fl)
     t = 0.0
     for _ in range(a.lead):  # compiles
-        dt = min(fl.max_dt(t), nu.max_dt(t))
-        fl.step(t, dt)
-        nu.sample_fluid(fl)
-        nu.step(t, dt)
-        nu.deposit(fl)
-        t += dt
+        t += advance_coupled(fl, nu, t)
     phases = collections.Counter()
     meter.on = True
 

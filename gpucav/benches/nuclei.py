@@ -73,6 +73,17 @@ def bench_case(n: int, count: int, precision: str = "float32", kernel_width: flo
                 output=OutputConfig(samples=1, checkpoints=0, plots=False)).checked()
 
 
+def advance_coupled(fl, nu, t: float) -> float:
+    """One coupled step in the run loop's order (gpucav.simulation): dt = min(fluid CFL, nuclei.max_dt), fluid
+    step, then the nuclei's sample / step / deposit; returns dt."""
+    dt = min(fl.max_dt(t), nu.max_dt(t))
+    fl.step(t, dt)
+    nu.sample_fluid(fl)
+    nu.step(t, dt)
+    nu.deposit(fl)
+    return dt
+
+
 def isolated_collapse_time(case: Case, R0: float) -> float:
     """First minimum of R after its largest maximum of the isolated nucleus R0 released from nuclei.equilibrium_pressure
     into the liquid's pressure (gpucav.bubble's Keller-Miksis ODE, the nuclei kernels' model) [s]."""
@@ -158,10 +169,7 @@ def _one_count(device, dev, n, count, steps, precision, kernel_width, R_median, 
     # lead-in (untimed; the first step compiles): up to steps / 2 steps before the isolated median collapse
     dt = min(fl.max_dt(t), nu.max_dt(t))
     while lead == 0 or t + 0.5 * steps * dt < t_collapse:
-        dt = coupled_step(t)[0]
-        nu.sample_fluid(fl)
-        nu.step(t, dt)
-        nu.deposit(fl)
+        dt = advance_coupled(fl, nu, t)
         t += dt
         lead += 1
     ext0 = s.ext.numpy()[: s.used].copy()

@@ -235,6 +235,18 @@ def build(real, ns) -> None:
         return a, ar, aa, rr, fo
 
     @wp.func(module=M)
+    def store_cell(field: wp.array4d(dtype=f64), k: int, j: int, i: int, a: f64, ar: f64, fo: wp.vec3d, aa: f64,
+                   rr: f64):
+        """The gathered sums of one cell into the field rows (V, dV/dt, F, d^2V/dt^2, R)."""
+        field[0, k, j, i] = a
+        field[1, k, j, i] = ar
+        field[2, k, j, i] = fo[0]
+        field[3, k, j, i] = fo[1]
+        field[4, k, j, i] = fo[2]
+        field[5, k, j, i] = aa
+        field[6, k, j, i] = rr
+
+    @wp.func(module=M)
     def gather_cell(k: int, j: int, i: int, blo: wp.vec3i, order: wp.array(dtype=wp.int32), by_order: int,
                     start: wp.array(dtype=wp.int32), end: wp.array(dtype=wp.int32), elo: wp.vec3i, en: wp.vec3i,
                     pos: wp.array(dtype=wp.vec3d), sigma: wp.array(dtype=f64), home: wp.array(dtype=wp.vec3i),
@@ -264,13 +276,7 @@ def build(real, ns) -> None:
                             b = order[t]
                         a, ar, aa, rr, fo = gather_one(b, gk, gj, gi, pos, sigma, home, znorm, vol, vrate, force,
                                                        vacc, lo, dx, n, smax, cvol, a, ar, aa, rr, fo)
-        field[0, k, j, i] = a
-        field[1, k, j, i] = ar
-        field[2, k, j, i] = fo[0]
-        field[3, k, j, i] = fo[1]
-        field[4, k, j, i] = fo[2]
-        field[5, k, j, i] = aa
-        field[6, k, j, i] = rr
+        store_cell(field, k, j, i, a, ar, fo, aa, rr)
 
     @wp.func(module=M)
     def gather_cell_rows(k: int, j: int, i: int, order: wp.array(dtype=wp.int32), lb: wp.array(dtype=wp.int32),
@@ -296,13 +302,7 @@ def build(real, ns) -> None:
                 for t in range(lb[row + i0], lb[row + i1 + 1]):
                     a, ar, aa, rr, fo = gather_one(order[t], k, j, i, pos, sigma, home, znorm, vol, vrate, force,
                                                    vacc, lo, dx, n, smax, cvol, a, ar, aa, rr, fo)
-        field[0, k, j, i] = a
-        field[1, k, j, i] = ar
-        field[2, k, j, i] = fo[0]
-        field[3, k, j, i] = fo[1]
-        field[4, k, j, i] = fo[2]
-        field[5, k, j, i] = aa
-        field[6, k, j, i] = rr
+        store_cell(field, k, j, i, a, ar, fo, aa, rr)
 
     @wp.kernel(module=M, enable_backward=False)
     def deposit_gather(order: wp.array(dtype=wp.int32), start: wp.array(dtype=wp.int32),
