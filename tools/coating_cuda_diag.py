@@ -7,6 +7,10 @@ is raised by the kernel that caused it and the traceback names it.  ``--solver l
 in tools/bench_legacy instead; ``--debug`` starts Taichi in debug mode (bounds checks on every ndarray access).
 Prints one line ``RESULT ok|failed: ...``.  Used on the device machine (a CUDA error is sticky: one process per
 variant).  Example: ``python tools/coating_cuda_diag.py --geometry axisymmetric --precision float64``.
+
+``--profile`` instead times each kernel with Taichi's kernel profiler (asynchronous launches): ``--steps``
+warm-up sub-steps, then ``--steps`` profiled ones, and prints the per-kernel table (total, count, mean) and the
+sum, so the unified and the legacy solver can be compared kernel by kernel (run once per ``--solver``).
 """
 from __future__ import annotations
 
@@ -15,8 +19,6 @@ import os
 import sys
 import traceback
 from pathlib import Path
-
-os.environ.setdefault("CUDA_LAUNCH_BLOCKING", "1")
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -32,11 +34,16 @@ def main(argv=None) -> int:
     ap.add_argument("--debug", action="store_true")
     ap.add_argument("--init", action="append", default=[], metavar="KEY=VALUE",
                     help="extra ti.init option, e.g. advanced_optimization=false (repeatable)")
+    ap.add_argument("--profile", action="store_true", help="per-kernel times (Taichi kernel profiler)")
     a = ap.parse_args(argv)
+    if not a.profile:
+        os.environ.setdefault("CUDA_LAUNCH_BLOCKING", "1")
 
     import taichi as ti
 
     extra = {"debug": True} if a.debug else {}
+    if a.profile:
+        extra["kernel_profiler"] = True
     for item in a.init:
         k, _, v = item.partition("=")
         extra[k] = {"true": True, "false": False}.get(v.lower(), v)
@@ -79,6 +86,16 @@ def main(argv=None) -> int:
             mpm.substep(dt, mpm.synthetic_scale(t))
             t += dt
         mpm.ti.sync()
+        if a.profile:
+            ti.profiler.clear_kernel_profiler_info()
+            for _ in range(a.steps):
+                mpm.substep(dt, mpm.synthetic_scale(t))
+                t += dt
+            mpm.ti.sync()
+            ti.profiler.print_kernel_profiler_info("count")
+            print(f"PROFILE {label}: {mpm.n} particles, {a.steps} sub-steps, kernel time "
+                  f"{ti.profiler.get_kernel_profiler_total_time() * 1e3:.3f} ms "
+                  f"({ti.profiler.get_kernel_profiler_total_time() / a.steps * 1e6:.1f} us per sub-step)")
         import numpy as np
 
         v = mpm.v.to_numpy()

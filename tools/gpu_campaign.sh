@@ -62,6 +62,23 @@ E)  # the coating's CUDA failure (which kernel, legacy too?), then the re-runs o
   TAIL=3 step diag_new_rz64_noopt 60 $CD --geometry axisymmetric --precision float64 --init advanced_optimization=false
   TAIL=3 step diag_new_3d64 60 $CD --geometry 3d --precision float64
   ;;
+F)  # session 7 first: the 2D float64 coating fix (4c97773/5b05511) and the near-nuclei deposit (f2766af) on CUDA
+  CD="python3 tools/coating_cuda_diag.py"
+  TAIL=3 step diag_new_pl64 60 $CD --geometry planar --precision float64
+  TAIL=3 step diag_new_rz64 60 $CD --geometry axisymmetric --precision float64
+  PT="python3 -m pytest -q -m gpu -p no:cacheprovider --tb=short -rf"
+  TAIL=14 step par_coating 200 $PT tests/test_gpu_parity_coating.py tests/test_coating_tmp_align.py tests/test_exchange.py
+  TAIL=14 step gpu_nuclei 200 $PT tests/test_nuclei_coupled.py tests/test_nuclei_conversion.py tests/test_nuclei_deposit_near.py
+  ;;
+G)  # timings: nuclei bench and its profile, the device clock tests, the unified vs legacy coating kernels
+  PT="python3 -m pytest -q -m gpu -p no:cacheprovider --tb=short -rf"
+  TAIL=10 step fluid_clock 120 $PT tests/test_fluid_clock.py
+  TAIL=12 step bench_nuclei 280 $G bench nuclei --device cuda --arg n=256 --arg "nuclei=[10000,100000,1000000,10000000]" --json "$OUT/bench_nuclei.json"
+  TAIL=30 step nuclei_prof 80 python3 tools/nuclei_overhead_profile.py --device cuda --n 256 --count 1000000 --steps 3
+  CD="python3 tools/coating_cuda_diag.py --profile --geometry 3d --precision float32 --particles 1000000 --steps 20"
+  TAIL=24 step prof_coat_new 45 $CD --solver new
+  TAIL=24 step prof_coat_legacy 45 $CD --solver legacy
+  ;;
 D)  # long validation runs (issues 13, 14, 17); each keeps its summary under /tmp/runs
   TAIL=10 step fig07_study 280 python3 tools/fig07_grid_study.py --cells 128 256 --device cuda --state tests/data/fig07_bem_handoff_nodes.npz --out /tmp/runs/fig07_study
   TAIL=8 step fig18_96 150 $G run fig18_bubble_pressure_field --device cuda --no-progress --out /tmp/runs/fig18_96 --param cells=96
