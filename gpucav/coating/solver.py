@@ -311,9 +311,9 @@ class CoatingMPM:
         K.g2p(self.x, self.x0, self.v, self.C, self.F, self.be, self.J, self.state, self.gv,
               self.prm, self.ipm, self.vmax, dt, d, ax, un)
         if self.cfg.fbar:
-            K.jbar_p2g(self.x, self.mass, self.J, self.state, self.gj, self.prm, self.ipm, d)
+            K.jbar_p2g(self.x, self.mass, self.J, self.state, self.gj, self.prm, self.ipm, d, un)
         K.stress_update(self.x, self.C, self.be, self.J, self.ep, self.temp, self.visc, self.tau, self.vm,
-                        self.jbar, self.state, self.gj, self.prm, self.ipm, dt, d)
+                        self.jbar, self.state, self.gj, self.prm, self.ipm, dt, d, un)
         self.substeps += 1
 
     def drive_affine(self, vel_grad: np.ndarray, dt: float) -> None:
@@ -326,7 +326,7 @@ class CoatingMPM:
         K.g2p(self.x, self.x0, self.v, self.C, self.F, self.be, self.J, self.state, self.gv,
               self.prm, self.ipm, self.vmax, dt, d, ax, un)
         K.stress_update(self.x, self.C, self.be, self.J, self.ep, self.temp, self.visc, self.tau, self.vm,
-                        self.jbar, self.state, self.gj, self.prm, self.ipm, dt, d)
+                        self.jbar, self.state, self.gj, self.prm, self.ipm, dt, d, un)
 
     def advance(self, t: float, dt: float) -> int:
         """Sub-cycle from t to t + dt at the MPM's own CFL; returns the sub-step count."""

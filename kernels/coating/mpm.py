@@ -62,9 +62,12 @@ Scheme (one MPM sub-step, in the order the driver calls them):
 
 Every kernel takes ndarrays, so one compiled kernel serves every solver
 instance; scalar parameters live in the float array ``prm`` and the int array
-``ipm`` (indices below).  ``unroll`` unrolls the 3^dim P2G/G2P stencils
-(always in 2D; in 3D fast on a GPU but ~40x longer to compile on a CPU); the
-F-bar stencils stay runtime loops in 3D (small bodies, quick to compile).
+``ipm`` (indices below).  ``unroll`` unrolls the 3^dim stencils of P2G, G2P and
+the F-bar scatter / gather (always in 2D; in 3D fast on a GPU but ~40x longer to
+compile on a CPU, where they stay runtime loops).  The unrolled loops visit the
+nodes in the runtime loops' order.  On an H100 (float32, 1e6 particles) the
+unrolled F-bar scatter and the stress update took 0.59 / 0.37 ms as runtime
+loops against 0.34 / 0.15 ms in the frozen pre-unification 3D code.
 """
 
 
@@ -507,14 +510,15 @@ def _jbar_node(gj: ti.template(), off, wq, base, mp, jp, dim: ti.template()):
 
 
 @ti.kernel
-def jbar_p2g(x: ND, mass: ND, J: ND, state: ND, gj: ND, prm: ND, ipm: ND, dim: ti.template()):
+def jbar_p2g(x: ND, mass: ND, J: ND, state: ND, gj: ND, prm: ND, ipm: ND, dim: ti.template(),
+             unroll: ti.template()):
     """Scatter (m, m J) for the F-bar average of J."""
     inv_dx = prm[INV_DX]
     goff = ipm[GOFF]
     for p in x:
         if state[p] & FAILED == 0:
             base, fx, wq = _weights(x[p], inv_dx, goff)
-            if ti.static(dim == 2):
+            if ti.static(unroll or dim == 2):  # same node order as the runtime loop below
                 for off in ti.static(ti.grouped(ti.ndrange(*((3,) * dim)))):
                     _jbar_node(gj, off, wq, base, mass[p], J[p], dim)
             else:
@@ -692,7 +696,7 @@ def _zero_stress(dim: ti.template()):
 
 @ti.kernel
 def stress_update(x: ND, C: ND, be: ND, J: ND, ep: ND, temp: ND, visc: ND, tau: ND, vm: ND, jbar: ND,
-                  state: ND, gj: ND, prm: ND, ipm: ND, dt: float, dim: ti.template()):
+                  state: ND, gj: ND, prm: ND, ipm: ND, dt: float, dim: ti.template(), unroll: ti.template()):
     """Constitutive update on the trial b_e; writes Kirchhoff tau, von Mises stress and J_bar."""
     inv_dx = prm[INV_DX]
     goff = ipm[GOFF]
@@ -705,7 +709,7 @@ def stress_update(x: ND, C: ND, be: ND, J: ND, ep: ND, temp: ND, visc: ND, tau: 
             if ipm[FBAR] == 1:
                 base, fx, wq = _weights(x[p], inv_dx, goff)
                 acc = 0.0
-                if ti.static(dim == 2):
+                if ti.static(unroll or dim == 2):  # same node order as the runtime loop below
                     for off in ti.static(ti.grouped(ti.ndrange(*((3,) * dim)))):
                         acc += _fbar_node(gj, off, wq, base, dim)
                 else:
@@ -715,7 +719,7 @@ def stress_update(x: ND, C: ND, be: ND, J: ND, ep: ND, temp: ND, visc: ND, tau: 
             R, eps = _principal(be[p], dim)
             vol = eps.sum()
             dev = eps - vol / 3.0
-            s = tau[p]  # deviatoric Kirchhoff stress, stored layout (every branch assigns it)
+            s = _zero_stress(dim)  # deviatoric Kirchhoff stress, stored layout (every branch assigns it)
             if model == VISCO:
                 s = _visco(p, R, dev, C[p], visc, prm, G, dt, dim)
             else:
