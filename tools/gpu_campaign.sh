@@ -79,6 +79,18 @@ G)  # timings: nuclei bench and its profile, the device clock tests, the unified
   TAIL=24 step prof_coat_new 45 $CD --solver new
   TAIL=24 step prof_coat_legacy 45 $CD --solver legacy
   ;;
+H)  # issue 10: coating parity after the unrolled F-bar stencils (2a66bd5), the benchmark against the frozen code
+  PT="python3 -m pytest -q -m gpu -p no:cacheprovider --tb=short -rf"
+  TAIL=14 step par_coating 220 $PT tests/test_gpu_parity_coating.py tests/test_coating_tmp_align.py
+  TAIL=6 step bench_coat_1e6 100 $G bench coating --device cuda --arg particles=1000000 --arg legacy=tools/bench_legacy --json "$OUT/bench_coating_1e6.json"
+  TAIL=6 step bench_coat_1e7 160 $G bench coating --device cuda --arg particles=10000000 --arg legacy=tools/bench_legacy --json "$OUT/bench_coating_1e7.json"
+  TAIL=24 step prof_coat_new 45 python3 tools/coating_cuda_diag.py --profile --geometry 3d --precision float32 --particles 1000000 --steps 20 --solver new
+  ;;
+I)  # the fluid <-> coating exchange on CUDA (cleaning_demo included), the one-buffer paths' drift from split
+  PT="python3 -m pytest -q -m gpu -p no:cacheprovider --tb=short -rf"
+  TAIL=14 step par_exchange 300 $PT tests/test_exchange.py
+  TAIL=40 step fluid_diff 90 python3 tools/fluid_path_diff.py --device cuda
+  ;;
 D)  # long validation runs (issues 13, 14, 17); each keeps its summary under /tmp/runs
   TAIL=10 step fig07_study 280 python3 tools/fig07_grid_study.py --cells 128 256 --device cuda --state tests/data/fig07_bem_handoff_nodes.npz --out /tmp/runs/fig07_study
   TAIL=8 step fig18_96 150 $G run fig18_bubble_pressure_field --device cuda --no-progress --out /tmp/runs/fig18_96 --param cells=96
