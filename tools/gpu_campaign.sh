@@ -84,6 +84,7 @@ H)  # issue 10: coating parity after the unrolled F-bar stencils (2a66bd5), the 
   TAIL=14 step par_coating 220 $PT tests/test_gpu_parity_coating.py tests/test_coating_tmp_align.py
   TAIL=6 step bench_coat_1e6 100 $G bench coating --device cuda --arg particles=1000000 --arg legacy=tools/bench_legacy --json "$OUT/bench_coating_1e6.json"
   TAIL=6 step bench_coat_1e7 160 $G bench coating --device cuda --arg particles=10000000 --arg legacy=tools/bench_legacy --json "$OUT/bench_coating_1e7.json"
+  TAIL=40 step fluid_diff 60 python3 tools/fluid_path_diff.py --device cuda
   TAIL=24 step prof_coat_new 45 python3 tools/coating_cuda_diag.py --profile --geometry 3d --precision float32 --particles 1000000 --steps 20 --solver new
   ;;
 I)  # the fluid <-> coating exchange on CUDA (cleaning_demo included), the one-buffer paths' drift from split
