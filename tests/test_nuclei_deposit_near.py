@@ -38,8 +38,7 @@ def test_near_mask_gather_bitwise_equals_full_gather():
     full.fill_(7.0)  # every cell must be written
     nx, ny, nz = s.grid.cells
     wp.launch(s.k.deposit_gather, dim=(nz, ny, nx), device=s.device,
-              inputs=[s.order, s.start, s.end, s.pos, s.sigma, s.home, s.znorm, s.vol, s.vrate, s.force, s.vacc,
-                      s._lo, s._dx, s._n, int(s.cfg.max_stencil), int(s.maxima.numpy()[0])], outputs=[full])
+              inputs=[s.start, s.end, s.gather_rows, s._dx, s._n, int(s.maxima.numpy()[0])], outputs=[full])
     full = full.numpy()
     mask = s._near[0].numpy()
     # the set-up has cells on both sides of the mask, and non-zero field in the masked part

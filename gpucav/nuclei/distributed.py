@@ -42,6 +42,7 @@ from ..contracts import BlowUp, add_source
 from ..grid import Grid
 from ..kernels.nuclei.block_sort import block_sort_kernels
 from ..kernels.nuclei.blocks import block_kernels_for
+from ..kernels.nuclei.projection import deposit_rows_alloc
 from ..parallel import Decomposition
 from ..parallel.lagrange import CellOwners, box_slices, exchange, gather_wide, inside, intersect, reach_box
 from ..schema import ConfigError
@@ -105,6 +106,7 @@ class DistributedNucleiSolver(NucleiSolver):
         self.kb, self.ks = block_kernels_for(real), block_sort_kernels()
         self._buf, self._buf_rows = {}, 0  # the deposit's device work arrays
         self._ranges = None  # the deposit's start/end per cell of the reach box (zeroed in place each deposit)
+        self._block_rows = None  # the gather's DepositRows (rows, table width, row count), grown on demand
         self.count = 0  # slots in use on this rank
         self.broken_total = 0  # broken radii over all ranks in the last step
         self._proto = {name: getattr(self, name).numpy()[:0].copy() for name in MOVING}
@@ -286,8 +288,6 @@ class DistributedNucleiSolver(NucleiSolver):
             dev = self.device
             self._buf = {name: wp.empty(rows, dtype=dt, device=dev) for name, dt in DEPOSIT_TYPES.items()}
             self._buf["active"] = wp.empty(rows, dtype=wp.int32, device=dev)
-            self._buf.update({f"sorted_{name}": wp.empty(rows, dtype=dt, device=dev)
-                              for name, dt in DEPOSIT_TYPES.items() if name != "ident"})
             self._buf.update({name: wp.empty(2 * rows, dtype=wp.int32, device=dev)
                               for name in ("keys", "values", "keys2", "values2")})
             self._buf_rows = rows
@@ -344,16 +344,20 @@ class DistributedNucleiSolver(NucleiSolver):
                       outputs=[buf["keys2"], buf["values2"]])
             wp.utils.radix_sort_pairs(buf["keys2"], buf["values2"], m)
             wp.launch(k.cell_ranges, dim=m, device=dev, inputs=[buf["keys2"], m], outputs=[start, end])
-            for name, dt in DEPOSIT_TYPES.items():
-                if name != "ident":
-                    wp.launch(ks.take[dt], dim=m, device=dev, inputs=[buf["values2"], buf[name]],
-                              outputs=[buf[f"sorted_{name}"]])
-        srt = {name: buf[f"sorted_{name}"] for name in DEPOSIT_TYPES if name != "ident"}
+        # the gather's rows in (home cell, ident) order: the one-rank deposit_rows kernel over the own + ghost rows
+        width = 2 * reach + 1
+        if self._block_rows is None or self._block_rows[1] < width or self._block_rows[2] < self._buf_rows:
+            self._block_rows = (deposit_rows_alloc(self._buf_rows, width, dev), width, self._buf_rows)
+        rows = self._block_rows[0]
+        if m:
+            wp.launch(k.deposit_rows, dim=m, device=dev,
+                      inputs=[buf["values2"], buf["active"], buf["pos"], buf["sigma"], buf["home"], buf["znorm"],
+                              buf["vol"], buf["vrate"], buf["vacc"], buf["force"], self._lo, self._dx,
+                              int(self.cfg.max_stencil), rows])
         nx, ny, nz = self.block_info.cells
         wp.launch(self.kb.deposit_gather_block, dim=(nz, ny, nx), device=dev,
-                  inputs=[start, end, srt["pos"], srt["sigma"], srt["home"], srt["znorm"], srt["vol"], srt["vrate"],
-                          srt["force"], srt["vacc"], self._lo, self._dx, self._n, int(self.cfg.max_stencil), reach,
-                          wp.vec3i(*self.box[0]), wp.vec3i(*elo), wp.vec3i(*en)],
+                  inputs=[start, end, rows, self._dx, self._n, reach, wp.vec3i(*self.box[0]), wp.vec3i(*elo),
+                          wp.vec3i(*en)],
                   outputs=[self.field])
 
     def source(self, view, q, w, t: float, rhs) -> None:

@@ -23,6 +23,7 @@ import numpy as np
 import warp as wp
 
 from ..kernels.nuclei import NFIELD, kernels_for
+from ..kernels.nuclei.projection import SCAP, deposit_rows_alloc
 from .options import NucleiConfig, StepLimit
 
 SIDE_CODES = {"wall": 1, "no_slip_wall": 1, "nozzle": 1, "symmetry": 2}  # nozzle: the plate (and orifice) reflect
@@ -68,6 +69,8 @@ class NucleiSolver:
                  real=wp.float64, device: str = "cpu"):
         self.cfg, self.liquid, self.grid, self.device = cfg, liquid, grid, device
         self.capacity = max(int(capacity), 1)
+        if not 1 <= int(cfg.max_stencil) <= SCAP:
+            raise ValueError(f"nuclei.max_stencil = {cfg.max_stencil}: the kernels take 1 .. {SCAP}")
         self.k = kernels_for(real)
         n, dev = self.capacity, device
         f64, v3 = wp.float64, wp.vec3d
@@ -87,6 +90,7 @@ class NucleiSolver:
         self.field = wp.zeros((NFIELD, nz, ny, nx), dtype=f64, device=dev)
         self.maxima = z(wp.int32, 1)
         self._near = self._lb = None  # deposit's grid masks (cells near a nucleus) and row bounds (first call)
+        self.gather_rows, self._gather_width = None, 0  # the deposit's per-nucleus rows in gather order
         self.rate = z(f64, 1)
         self.omega = z(f64, 1)  # largest coupled oscillation frequency omega_c after the last step [1/s]
         self.grid_rates = z(f64, 3)  # step_limit 'grid': max |alpha'|, max |alpha''|, max 4 pi rho_R / (1 - alpha)
@@ -248,11 +252,21 @@ class NucleiSolver:
         wp.launch(k.near_mark_x, dim=dim, device=self.device, inputs=[lb, self._n, reach], outputs=[na])
         wp.launch(k.near_dilate, dim=dim, device=self.device, inputs=[na, self._n, reach, 1], outputs=[nb])
         wp.launch(k.near_dilate, dim=dim, device=self.device, inputs=[nb, self._n, reach, 2], outputs=[na])
+        rows = self.fill_gather_rows(reach)
         wp.launch(k.deposit_gather_near, dim=dim, device=self.device,
-                  inputs=[na, self.order, lb, self.pos, self.sigma, self.home, self.znorm, self.vol,
-                          self.vrate, self.force, self.vacc, self._lo, self._dx, self._n, int(self.cfg.max_stencil),
-                          reach],
-                  outputs=[self.field])
+                  inputs=[na, lb, rows, self._dx, self._n, reach], outputs=[self.field])
+
+    def fill_gather_rows(self, reach: int):
+        """The gather's per-nucleus rows (projection.DepositRows) in sorted order (after the deposit's sort):
+        kernel tables of 2 reach + 1 columns per axis, the array grown when the reach grows
+        (capacity x (96 + 24 (2 reach + 1)) bytes: reach 3, 264 B a nucleus)."""
+        width = 2 * reach + 1
+        if self.gather_rows is None or width > self._gather_width:
+            self.gather_rows, self._gather_width = deposit_rows_alloc(self.capacity, width, self.device), width
+        wp.launch(self.k.deposit_rows, dim=self.capacity, device=self.device,
+                  inputs=[self.order, self.active, self.pos, self.sigma, self.home, self.znorm, self.vol, self.vrate,
+                          self.vacc, self.force, self._lo, self._dx, int(self.cfg.max_stencil), self.gather_rows])
+        return self.gather_rows
 
     def source(self, view, q, w, t: float, rhs) -> None:
         """gpucav.contracts.SourceHook: the deposited field as sources of the fluid's stage."""

@@ -10,8 +10,9 @@ computes; they differ only in where the numbers sit:
   (v = 0 p, 1..3 u, 4 alpha) that covers the block grown by the stencil reach + 1 (the gradient's
   neighbour), filled from the neighbouring blocks (gpucav.parallel.lagrange.gather_wide);
 * ``deposit_gather_block`` gathers into the block's own cells from the owned and ghost nuclei, given
-  already sorted by (home cell, ident) with ``start``/``end`` per cell of the block grown by the reach:
-  the one-rank order, since one rank's slots are its idents.
+  as projection's DepositRows sorted by (home cell, ident) (projection's ``deposit_rows``, the one-rank
+  kernel) with ``start``/``end`` per cell of the block grown by the reach: the one-rank order, since one
+  rank's slots are its idents.
 
 ``sample_fluid_block`` calls projection.py's ``sample_stencil``, the per-nucleus sampler of the one-rank
 ``sample_fluid_sorted``; ``deposit_gather_block`` calls ``gather_cell``, whose per-nucleus term is the
@@ -27,6 +28,7 @@ from types import SimpleNamespace
 import warp as wp
 
 from . import kernels_for
+from .projection import DepositRows
 
 f64 = wp.float64
 
@@ -51,17 +53,13 @@ def block_kernels_for(real) -> SimpleNamespace:
 
     @wp.kernel(module=M, enable_backward=False)
     def deposit_gather_block(start: wp.array(dtype=wp.int32), end: wp.array(dtype=wp.int32),
-                             pos: wp.array(dtype=wp.vec3d), sigma: wp.array(dtype=f64),
-                             home: wp.array(dtype=wp.vec3i), znorm: wp.array(dtype=wp.vec3d),
-                             vol: wp.array(dtype=f64), vrate: wp.array(dtype=f64), force: wp.array(dtype=wp.vec3d),
-                             vacc: wp.array(dtype=f64), lo: wp.vec3d, dx: wp.vec3d, n: wp.vec3i, smax: int,
-                             reach: int, blo: wp.vec3i, elo: wp.vec3i, en: wp.vec3i, field: wp.array4d(dtype=f64)):
-        """projection.deposit_gather for the block cell (k, j, i) = global (k, j, i) + blo; the nuclei are
-        sorted by home cell, then ident, and start/end index the cells of the box [elo, elo + en)."""
+                             rows: DepositRows, dx: wp.vec3d, n: wp.vec3i, reach: int, blo: wp.vec3i,
+                             elo: wp.vec3i, en: wp.vec3i, field: wp.array4d(dtype=f64)):
+        """projection.deposit_gather for the block cell (k, j, i) = global (k, j, i) + blo; the rows (projection's
+        deposit_rows of the own and ghost nuclei) are sorted by home cell, then ident, and start/end index the
+        cells of the box [elo, elo + en)."""
         k, j, i = wp.tid()
-        # by_order = 0: the nuclei arrays are in gather order already (start stands in for the unread order)
-        gather_cell(k, j, i, blo, start, 0, start, end, elo, en, pos, sigma, home, znorm, vol, vrate, force, vacc,
-                    lo, dx, n, smax, reach, field)
+        gather_cell(k, j, i, blo, start, end, elo, en, rows, dx, n, reach, field)
 
     ns.sample_fluid_block, ns.deposit_gather_block = sample_fluid_block, deposit_gather_block
     return ns

@@ -6,6 +6,41 @@ import warp as wp
 
 f64 = wp.float64
 
+#: largest stencil half-width the kernels take (NucleiConfig.max_stencil's upper bound): sample_stencil keeps each
+#: axis' normalised weights in a local vector of 2 SCAP + 1 entries
+SCAP = 32
+AxisWeights = wp.types.vector(length=2 * SCAP + 1, dtype=f64)
+
+
+@wp.struct
+class DepositRows:
+    """What the deposit gather reads of each nucleus, in gather order (row t = the t-th nucleus of the sort by home
+    cell; deposit_rows fills it): home cell, stencil half-widths S_a, the per-axis kernel values
+    wgt[t, a, m] = g_a(home_a - S_a + m) (m = 0 .. 2 S_a), the normalisers' product Z_0 Z_1 Z_2, the deposited
+    V, dV/dt, d^2V/dt^2, force and radius (3 V / 4 pi)^(1/3).  Per (cell, nucleus) pair the gather then evaluates
+    no exponential, power or half-width: the same numbers as computed per pair before (gauss is a function of the
+    nucleus and the index only), summed in the same order, so the field is bitwise unchanged."""
+
+    home: wp.array(dtype=wp.vec3i)
+    span: wp.array(dtype=wp.vec3i)
+    wgt: wp.array3d(dtype=f64)
+    zprod: wp.array(dtype=f64)
+    vol: wp.array(dtype=f64)
+    vrate: wp.array(dtype=f64)
+    vacc: wp.array(dtype=f64)
+    force: wp.array(dtype=wp.vec3d)
+    rdep: wp.array(dtype=f64)
+
+
+def deposit_rows_alloc(rows: int, width: int, device) -> DepositRows:
+    """A DepositRows of ``rows`` nuclei with kernel tables of ``width`` (>= 2 reach + 1) columns per axis:
+    rows x (96 + 24 width) bytes (width 7: 264 B a nucleus, 2.6 GB for 10^7)."""
+    d = DepositRows()
+    z = lambda dt, shape=rows: wp.empty(shape, dtype=dt, device=device)  # noqa: E731
+    d.home, d.span, d.wgt, d.zprod = z(wp.vec3i), z(wp.vec3i), z(f64, (rows, 3, width)), z(f64)
+    d.vol, d.vrate, d.vacc, d.force, d.rdep = z(f64), z(f64), z(f64), z(wp.vec3d), z(f64)
+    return d
+
 
 def build(real, ns) -> None:
     M = ns.module
@@ -108,7 +143,11 @@ def build(real, ns) -> None:
                        om_s: wp.array(dtype=wp.vec3d), a_s: wp.array(dtype=f64)):
         """The sampling of bubble b (sample_fluid and the MPI block's sample_fluid_block, so that both compute it
         term for term in the same order): p = w[ip], u = w[iu..iu+2] at the folded cell (k, j, i) + h, the void
-        fraction wa[ia] at (k, j, i) + ha; cell indices global (whole-grid lo, dx, n)."""
+        fraction wa[ia] at (k, j, i) + ha; cell indices global (whole-grid lo, dx, n).  Per stencil cell it reads 17
+        values (the x neighbours of p, u_y, u_z carried along the row) and evaluates no exponential (the 1D weights
+        are computed once): the same numbers in the same order as the per-cell form (23 reads, 3 exps), bitwise.
+        A summation by parts (the difference weights (W_{i-1} - W_{i+1}) / 2 dx on p, u instead of central
+        differences of p, u under W) would read 5 values a cell, with other round-off and care at the folds."""
         if active[b] == 0:
             return
         x = pos[b]
@@ -123,33 +162,84 @@ def build(real, ns) -> None:
         u = wp.vec3d(f64(0.0), f64(0.0), f64(0.0))
         gp = wp.vec3d(f64(0.0), f64(0.0), f64(0.0))
         om = wp.vec3d(f64(0.0), f64(0.0), f64(0.0))
-        for kk in range(hc[2] - sz, hc[2] + sz + 1):
-            ez = gauss(kk, lo[2], dx[2], x[2], sig) / z[2]
+        # the normalised 1D weights g_a / Z_a of the stencil's indices, once per nucleus (the products below take
+        # them in the order of the per-cell evaluation they replace: g_x / Z_x * (g_y / Z_y) * (g_z / Z_z))
+        x0 = hc[0] - sx
+        y0 = hc[1] - sy
+        z0 = hc[2] - sz
+        wx = AxisWeights()
+        wy = AxisWeights()
+        wz = AxisWeights()
+        for m in range(2 * sx + 1):
+            wx[m] = gauss(x0 + m, lo[0], dx[0], x[0], sig) / z[0]
+        for m in range(2 * sy + 1):
+            wy[m] = gauss(y0 + m, lo[1], dx[1], x[1], sig) / z[1]
+        for m in range(2 * sz + 1):
+            wz[m] = gauss(z0 + m, lo[2], dx[2], x[2], sig) / z[2]
+        tx = f64(2.0) * dx[0]
+        ty = f64(2.0) * dx[1]
+        tz = f64(2.0) * dx[2]
+        for kk in range(z0, hc[2] + sz + 1):
+            ez = wz[kk - z0]
             k = fold(kk, n[2])
             s2 = fold_sign(kk, n[2])
-            for jj in range(hc[1] - sy, hc[1] + sy + 1):
-                ey = gauss(jj, lo[1], dx[1], x[1], sig) / z[1]
+            for jj in range(y0, hc[1] + sy + 1):
+                ey = wy[jj - y0]
                 j = fold(jj, n[1])
                 s1 = fold_sign(jj, n[1])
-                for ii in range(hc[0] - sx, hc[0] + sx + 1):
-                    e = gauss(ii, lo[0], dx[0], x[0], sig) / z[0] * ey * ez
+                # p, u_y, u_z at the folded cells i - 1, i, i + 1 of the x row: where the next folded i is the
+                # last one + 1 (everywhere but at a mirror) two of the three are the last cell's, so one read each
+                last = int(-8)
+                pm = f64(0.0)
+                pc = f64(0.0)
+                pp = f64(0.0)
+                vm = f64(0.0)
+                vc = f64(0.0)
+                vp = f64(0.0)
+                qm = f64(0.0)
+                qc = f64(0.0)
+                qp = f64(0.0)
+                for ii in range(x0, hc[0] + sx + 1):
+                    e = wx[ii - x0] * ey * ez
                     i = fold(ii, n[0])
                     s0 = fold_sign(ii, n[0])
-                    p += e * wval(w, ip, i, j, k, h)
+                    if i == last + 1:
+                        pm = pc
+                        pc = pp
+                        pp = wval(w, ip, i + 1, j, k, h)
+                        vm = vc
+                        vc = vp
+                        vp = wval(w, iu + 1, i + 1, j, k, h)
+                        qm = qc
+                        qc = qp
+                        qp = wval(w, iu + 2, i + 1, j, k, h)
+                    else:
+                        pm = wval(w, ip, i - 1, j, k, h)
+                        pc = wval(w, ip, i, j, k, h)
+                        pp = wval(w, ip, i + 1, j, k, h)
+                        vm = wval(w, iu + 1, i - 1, j, k, h)
+                        vc = wval(w, iu + 1, i, j, k, h)
+                        vp = wval(w, iu + 1, i + 1, j, k, h)
+                        qm = wval(w, iu + 2, i - 1, j, k, h)
+                        qc = wval(w, iu + 2, i, j, k, h)
+                        qp = wval(w, iu + 2, i + 1, j, k, h)
+                    last = i
+                    p += e * pc
                     al += e * wval(wa, ia, i, j, k, ha)
-                    sg = wp.vec3d(s0, s1, s2)
-                    for d in range(3):
-                        u[d] = u[d] + e * sg[d] * wval(w, iu + d, i, j, k, h)
-                    gp[0] = gp[0] + e * s0 * (wval(w, ip, i + 1, j, k, h) - wval(w, ip, i - 1, j, k, h)) / (f64(2.0) * dx[0])
-                    gp[1] = gp[1] + e * s1 * (wval(w, ip, i, j + 1, k, h) - wval(w, ip, i, j - 1, k, h)) / (f64(2.0) * dx[1])
-                    gp[2] = gp[2] + e * s2 * (wval(w, ip, i, j, k + 1, h) - wval(w, ip, i, j, k - 1, h)) / (f64(2.0) * dx[2])
+                    uc = wval(w, iu, i, j, k, h)
+                    u[0] = u[0] + e * s0 * uc
+                    u[1] = u[1] + e * s1 * vc
+                    u[2] = u[2] + e * s2 * qc
+                    gp[0] = gp[0] + e * s0 * (pp - pm) / tx
+                    gp[1] = gp[1] + e * s1 * (wval(w, ip, i, j + 1, k, h) - wval(w, ip, i, j - 1, k, h)) / ty
+                    gp[2] = gp[2] + e * s2 * (wval(w, ip, i, j, k + 1, h) - wval(w, ip, i, j, k - 1, h)) / tz
                     # vorticity (dw/dy - dv/dz, du/dz - dw/dx, dv/dx - du/dy)
-                    dwdy = (wval(w, iu + 2, i, j + 1, k, h) - wval(w, iu + 2, i, j - 1, k, h)) / (f64(2.0) * dx[1])
-                    dvdz = (wval(w, iu + 1, i, j, k + 1, h) - wval(w, iu + 1, i, j, k - 1, h)) / (f64(2.0) * dx[2])
-                    dudz = (wval(w, iu, i, j, k + 1, h) - wval(w, iu, i, j, k - 1, h)) / (f64(2.0) * dx[2])
-                    dwdx = (wval(w, iu + 2, i + 1, j, k, h) - wval(w, iu + 2, i - 1, j, k, h)) / (f64(2.0) * dx[0])
-                    dvdx = (wval(w, iu + 1, i + 1, j, k, h) - wval(w, iu + 1, i - 1, j, k, h)) / (f64(2.0) * dx[0])
-                    dudy = (wval(w, iu, i, j + 1, k, h) - wval(w, iu, i, j - 1, k, h)) / (f64(2.0) * dx[1])
+                    dwdy = (wval(w, iu + 2, i, j + 1, k, h) - wval(w, iu + 2, i, j - 1, k, h)) / ty
+                    dvdz = (wval(w, iu + 1, i, j, k + 1, h) - wval(w, iu + 1, i, j, k - 1, h)) / tz
+                    dudz = (wval(w, iu, i, j, k + 1, h) - wval(w, iu, i, j, k - 1, h)) / tz
+                    dwdx = (qp - qm) / tx
+                    dvdx = (vp - vm) / tx
+                    dudy = (wval(w, iu, i, j + 1, k, h) - wval(w, iu, i, j - 1, k, h)) / ty
                     om[0] = om[0] + e * s1 * s2 * (dwdy - dvdz)
                     om[1] = om[1] + e * s0 * s2 * (dudz - dwdx)
                     om[2] = om[2] + e * s0 * s1 * (dvdx - dudy)
@@ -196,42 +286,71 @@ def build(real, ns) -> None:
         if t == count - 1 or keys[t + 1] != c:
             end[c] = t + 1
 
-    @wp.func(module=M)
-    def axis_share(c: int, hb: int, s: int, n: int, lo: f64, dx: f64, x: f64, sig: f64):
-        """Sum of g over the stencil indices of one axis that fold onto cell c (c itself and its mirrors)."""
-        acc = f64(0.0)
-        if c >= hb - s and c <= hb + s:
-            acc += gauss(c, lo, dx, x, sig)
-        m = -1 - c
-        if m >= hb - s and m <= hb + s:
-            acc += gauss(m, lo, dx, x, sig)
-        m = 2 * n - 1 - c
-        if m >= hb - s and m <= hb + s:
-            acc += gauss(m, lo, dx, x, sig)
-        return acc
-
-    @wp.func(module=M)
-    def gather_one(b: int, gk: int, gj: int, gi: int, pos: wp.array(dtype=wp.vec3d), sigma: wp.array(dtype=f64),
-                   home: wp.array(dtype=wp.vec3i), znorm: wp.array(dtype=wp.vec3d), vol: wp.array(dtype=f64),
-                   vrate: wp.array(dtype=f64), force: wp.array(dtype=wp.vec3d), vacc: wp.array(dtype=f64),
-                   lo: wp.vec3d, dx: wp.vec3d, n: wp.vec3i, smax: int, cvol: f64, a: f64, ar: f64, aa: f64, rr: f64,
-                   fo: wp.vec3d):
-        """Nucleus b's term of the gather into the whole grid's cell (gk, gj, gi), added to the sums (a, ar, aa,
-        rr, fo) (gather_cell and gather_cell_rows: one expression for every gather)."""
+    @wp.kernel(module=M, enable_backward=False)
+    def deposit_rows(order: wp.array(dtype=wp.int32), active: wp.array(dtype=wp.int32),
+                     pos: wp.array(dtype=wp.vec3d), sigma: wp.array(dtype=f64), home: wp.array(dtype=wp.vec3i),
+                     znorm: wp.array(dtype=wp.vec3d), vol: wp.array(dtype=f64), vrate: wp.array(dtype=f64),
+                     vacc: wp.array(dtype=f64), force: wp.array(dtype=wp.vec3d), lo: wp.vec3d, dx: wp.vec3d,
+                     smax: int, rows: DepositRows):
+        """Row t of the gather's DepositRows from nucleus order[t] (the sort by home cell; skipped when inactive):
+        what the gather's per-pair terms took of it, computed once (the one-rank deposit and the MPI block's, on
+        its own + ghost rows, launch this kernel alike)."""
+        t = wp.tid()
+        b = order[t]
+        if active[b] == 0:
+            return
         x = pos[b]
         sig = sigma[b]
         hb = home[b]
         z = znorm[b]
-        gx = axis_share(gi, hb[0], half_width(sig, dx[0], smax), n[0], lo[0], dx[0], x[0], sig)
+        sp = wp.vec3i(0, 0, 0)
+        for a in range(3):
+            s = half_width(sig, dx[a], smax)
+            sp[a] = s
+            for m in range(2 * s + 1):
+                rows.wgt[t, a, m] = gauss(hb[a] - s + m, lo[a], dx[a], x[a], sig)
+        rows.home[t] = hb
+        rows.span[t] = sp
+        rows.zprod[t] = z[0] * z[1] * z[2]
+        v = vol[b]
+        rows.vol[t] = v
+        rows.vrate[t] = vrate[b]
+        rows.vacc[t] = vacc[b]
+        rows.force[t] = force[b]
+        rows.rdep[t] = deposited_radius(v)
+
+    @wp.func(module=M)
+    def axis_share(wgt: wp.array3d(dtype=f64), t: int, ax: int, c: int, hb: int, s: int, n: int):
+        """Sum of g over the stencil indices of one axis that fold onto cell c (c itself and its mirrors), from
+        row t's kernel table (column m: index hb - s + m)."""
+        acc = f64(0.0)
+        if c >= hb - s and c <= hb + s:
+            acc += wgt[t, ax, c - hb + s]
+        m = -1 - c
+        if m >= hb - s and m <= hb + s:
+            acc += wgt[t, ax, m - hb + s]
+        m = 2 * n - 1 - c
+        if m >= hb - s and m <= hb + s:
+            acc += wgt[t, ax, m - hb + s]
+        return acc
+
+    @wp.func(module=M)
+    def gather_one(t: int, gk: int, gj: int, gi: int, rows: DepositRows, n: wp.vec3i, cvol: f64, a: f64, ar: f64,
+                   aa: f64, rr: f64, fo: wp.vec3d):
+        """Row t's term of the gather into the whole grid's cell (gk, gj, gi), added to the sums (a, ar, aa,
+        rr, fo) (gather_cell and gather_cell_rows: one expression for every gather)."""
+        hb = rows.home[t]
+        sp = rows.span[t]
+        gx = axis_share(rows.wgt, t, 0, gi, hb[0], sp[0], n[0])
         if gx > f64(0.0):
-            gy = axis_share(gj, hb[1], half_width(sig, dx[1], smax), n[1], lo[1], dx[1], x[1], sig)
-            gz = axis_share(gk, hb[2], half_width(sig, dx[2], smax), n[2], lo[2], dx[2], x[2], sig)
-            e = gx * gy * gz / (z[0] * z[1] * z[2]) / cvol
-            a += e * vol[b]
-            ar += e * vrate[b]
-            aa += e * vacc[b]
-            fo = fo + e * force[b]
-            rr += e * deposited_radius(vol[b])
+            gy = axis_share(rows.wgt, t, 1, gj, hb[1], sp[1], n[1])
+            gz = axis_share(rows.wgt, t, 2, gk, hb[2], sp[2], n[2])
+            e = gx * gy * gz / rows.zprod[t] / cvol
+            a += e * rows.vol[t]
+            ar += e * rows.vrate[t]
+            aa += e * rows.vacc[t]
+            fo = fo + e * rows.force[t]
+            rr += e * rows.rdep[t]
         return a, ar, aa, rr, fo
 
     @wp.func(module=M)
@@ -247,16 +366,12 @@ def build(real, ns) -> None:
         field[6, k, j, i] = rr
 
     @wp.func(module=M)
-    def gather_cell(k: int, j: int, i: int, blo: wp.vec3i, order: wp.array(dtype=wp.int32), by_order: int,
-                    start: wp.array(dtype=wp.int32), end: wp.array(dtype=wp.int32), elo: wp.vec3i, en: wp.vec3i,
-                    pos: wp.array(dtype=wp.vec3d), sigma: wp.array(dtype=f64), home: wp.array(dtype=wp.vec3i),
-                    znorm: wp.array(dtype=wp.vec3d), vol: wp.array(dtype=f64), vrate: wp.array(dtype=f64),
-                    force: wp.array(dtype=wp.vec3d), vacc: wp.array(dtype=f64), lo: wp.vec3d, dx: wp.vec3d,
-                    n: wp.vec3i, smax: int, reach: int, field: wp.array4d(dtype=f64)):
+    def gather_cell(k: int, j: int, i: int, blo: wp.vec3i, start: wp.array(dtype=wp.int32),
+                    end: wp.array(dtype=wp.int32), elo: wp.vec3i, en: wp.vec3i, rows: DepositRows, dx: wp.vec3d,
+                    n: wp.vec3i, reach: int, field: wp.array4d(dtype=f64)):
         """The gather into field[:, k, j, i], the cell (k, j, i) + blo of the whole grid (deposit_gather and the
         MPI block's deposit_gather_block, so that both compute it term for term in the same order): start[c]/end[c]
-        slice the nuclei homed in cell c of the box [elo, elo + en); the t-th is order[t] (by_order != 0) or t
-        (by_order = 0: the nuclei arrays are already in that order, order is not read)."""
+        slice the rows (nuclei sorted by home cell) homed in cell c of the box [elo, elo + en)."""
         gk = k + blo[2]
         gj = j + blo[1]
         gi = i + blo[0]
@@ -271,21 +386,14 @@ def build(real, ns) -> None:
                 for ii in range(wp.max(gi - reach, 0), wp.min(gi + reach, n[0] - 1) + 1):
                     c = ((kk - elo[2]) * en[1] + (jj - elo[1])) * en[0] + (ii - elo[0])
                     for t in range(start[c], end[c]):
-                        b = t
-                        if by_order != 0:
-                            b = order[t]
-                        a, ar, aa, rr, fo = gather_one(b, gk, gj, gi, pos, sigma, home, znorm, vol, vrate, force,
-                                                       vacc, lo, dx, n, smax, cvol, a, ar, aa, rr, fo)
+                        a, ar, aa, rr, fo = gather_one(t, gk, gj, gi, rows, n, cvol, a, ar, aa, rr, fo)
         store_cell(field, k, j, i, a, ar, fo, aa, rr)
 
     @wp.func(module=M)
-    def gather_cell_rows(k: int, j: int, i: int, order: wp.array(dtype=wp.int32), lb: wp.array(dtype=wp.int32),
-                         pos: wp.array(dtype=wp.vec3d), sigma: wp.array(dtype=f64), home: wp.array(dtype=wp.vec3i),
-                         znorm: wp.array(dtype=wp.vec3d), vol: wp.array(dtype=f64), vrate: wp.array(dtype=f64),
-                         force: wp.array(dtype=wp.vec3d), vacc: wp.array(dtype=f64), lo: wp.vec3d, dx: wp.vec3d,
-                         n: wp.vec3i, smax: int, reach: int, field: wp.array4d(dtype=f64)):
+    def gather_cell_rows(k: int, j: int, i: int, lb: wp.array(dtype=wp.int32), rows: DepositRows, dx: wp.vec3d,
+                         n: wp.vec3i, reach: int, field: wp.array4d(dtype=f64)):
         """gather_cell on the whole grid with the sorted nuclei of a row of cells taken at once: lb[c] = how many
-        sorted keys are below cell c, so the nuclei homed in cells c0..c1 of one x row are the sorted positions
+        sorted keys are below cell c, so the nuclei homed in cells c0..c1 of one x row are the rows
         lb[c0] .. lb[c1 + 1] - 1, in (cell, sorted position) order -- gather_cell's nuclei in gather_cell's
         order, with (2 reach + 1)^2 lookups instead of (2 reach + 1)^3."""
         cvol = dx[0] * dx[1] * dx[2]
@@ -300,24 +408,18 @@ def build(real, ns) -> None:
             for jj in range(wp.max(j - reach, 0), wp.min(j + reach, n[1] - 1) + 1):
                 row = (kk * n[1] + jj) * n[0]
                 for t in range(lb[row + i0], lb[row + i1 + 1]):
-                    a, ar, aa, rr, fo = gather_one(order[t], k, j, i, pos, sigma, home, znorm, vol, vrate, force,
-                                                   vacc, lo, dx, n, smax, cvol, a, ar, aa, rr, fo)
+                    a, ar, aa, rr, fo = gather_one(t, k, j, i, rows, n, cvol, a, ar, aa, rr, fo)
         store_cell(field, k, j, i, a, ar, fo, aa, rr)
 
     @wp.kernel(module=M, enable_backward=False)
-    def deposit_gather(order: wp.array(dtype=wp.int32), start: wp.array(dtype=wp.int32),
-                       end: wp.array(dtype=wp.int32), pos: wp.array(dtype=wp.vec3d), sigma: wp.array(dtype=f64),
-                       home: wp.array(dtype=wp.vec3i), znorm: wp.array(dtype=wp.vec3d),
-                       vol: wp.array(dtype=f64), vrate: wp.array(dtype=f64), force: wp.array(dtype=wp.vec3d),
-                       vacc: wp.array(dtype=f64), lo: wp.vec3d, dx: wp.vec3d, n: wp.vec3i, smax: int, reach: int,
-                       field: wp.array4d(dtype=f64)):
+    def deposit_gather(start: wp.array(dtype=wp.int32), end: wp.array(dtype=wp.int32), rows: DepositRows,
+                       dx: wp.vec3d, n: wp.vec3i, reach: int, field: wp.array4d(dtype=f64)):
         """field at cell c = sum over the bubbles homed within +-reach cells of c, in (cell, sorted index)
         order, of (V, dV/dt, F, d^2V/dt^2, R) times the bubble's folded weight at c, over the cell volume.  A
         fixed-order gather: no atomics, the result does not depend on thread scheduling."""
         k, j, i = wp.tid()
         zero = wp.vec3i(0, 0, 0)
-        gather_cell(k, j, i, zero, order, 1, start, end, zero, n, pos, sigma, home, znorm, vol, vrate, force, vacc,
-                    lo, dx, n, smax, reach, field)
+        gather_cell(k, j, i, zero, start, end, zero, n, rows, dx, n, reach, field)
 
     @wp.kernel(module=M, enable_backward=False)
     def cell_counts(start: wp.array(dtype=wp.int32), end: wp.array(dtype=wp.int32), cnt: wp.array(dtype=wp.int32)):
@@ -354,12 +456,8 @@ def build(real, ns) -> None:
         near[k, j, i] = wp.uint8(hit)
 
     @wp.kernel(module=M, enable_backward=False)
-    def deposit_gather_near(near: wp.array3d(dtype=wp.uint8), order: wp.array(dtype=wp.int32),
-                            lb: wp.array(dtype=wp.int32), pos: wp.array(dtype=wp.vec3d), sigma: wp.array(dtype=f64),
-                            home: wp.array(dtype=wp.vec3i), znorm: wp.array(dtype=wp.vec3d),
-                            vol: wp.array(dtype=f64), vrate: wp.array(dtype=f64), force: wp.array(dtype=wp.vec3d),
-                            vacc: wp.array(dtype=f64), lo: wp.vec3d, dx: wp.vec3d, n: wp.vec3i, smax: int,
-                            reach: int, field: wp.array4d(dtype=f64)):
+    def deposit_gather_near(near: wp.array3d(dtype=wp.uint8), lb: wp.array(dtype=wp.int32), rows: DepositRows,
+                            dx: wp.vec3d, n: wp.vec3i, reach: int, field: wp.array4d(dtype=f64)):
         """deposit_gather, bitwise: gather_cell_rows where near[k, j, i] says that some nucleus is homed within the
         cell's +-reach box, and zeros elsewhere (there the gather meets no nucleus and writes exactly these
         zeros, +0.0), without the (2 reach + 1)^3 cell lookups of deposit_gather's every cell."""
@@ -368,8 +466,7 @@ def build(real, ns) -> None:
             for v in range(7):
                 field[v, k, j, i] = f64(0.0)
             return
-        gather_cell_rows(k, j, i, order, lb, pos, sigma, home, znorm, vol, vrate, force, vacc, lo, dx, n, smax,
-                         reach, field)
+        gather_cell_rows(k, j, i, lb, rows, dx, n, reach, field)
 
     @wp.kernel(module=M, enable_backward=False)
     def add_mixture_sources(q: wp.array4d(dtype=real), w: wp.array4d(dtype=real), field: wp.array4d(dtype=f64),
@@ -404,3 +501,4 @@ def build(real, ns) -> None:
     for name, obj in list(locals().items()):
         if name not in ("real", "ns", "M"):
             setattr(ns, name, obj)
+    ns.DepositRows, ns.SCAP = DepositRows, SCAP
