@@ -202,13 +202,27 @@ def test_cuda_graph_of_k_steps_equals_the_host_loop(path):
     assert np.array_equal(host[0], loop[0]) and np.array_equal(host[0], graph[0])
 
 
+# after 24 steps: split_lean and split_x match split bitwise on an H100; the pencil path's face carried in
+# registers is contracted (FMA) differently by the CUDA compiler: 1.8e-16 after one step, 4e-14 after four,
+# then a discrete switch (limiter / relaxation branch) flips between steps 4 and 8 and it stays at 7.7e-9
+# (tools/fluid_path_diff.py, H100, 6947d83): round-off amplified, not a wrong term, so pencil gets 1e-7 here
+# and the one-step check below keeps it to round-off
+PATH_24_TOL = {"split_lean": 1e-12, "split_x": 1e-12, "pencil": 1e-7}
+
+
+def _rel_diff(got, ref):
+    scale = np.abs(ref).reshape(ref.shape[0], -1).max(axis=1)[:, None, None, None] + 1e-300
+    return float(np.max(np.abs(got - ref) / scale))
+
+
 @pytest.mark.gpu
 @pytest.mark.parametrize("path", ["split_lean", "split_x", "pencil"])
 def test_cuda_one_buffer_paths_match_split(path):
-    """On CUDA the one-buffer split paths give the split path's state (float64, 24 steps) to 1e-12 relative:
-    same face fluxes and the same summation order, only the kernels around them differ (on the CPU the match is
-    bitwise; a wrong term or a race would show at 1e-3 and above)."""
+    """On CUDA the one-buffer split paths give the split path's state (float64): after one step to 1e-14
+    relative (same face fluxes, same summation order; a wrong term or a race would show at 1e-3 and above),
+    after 24 steps to PATH_24_TOL (on the CPU every match is bitwise)."""
     ref = _cuda_runs(8, True, "split")[0]
     got = _cuda_runs(8, True, path)[0]
-    scale = np.abs(ref).reshape(ref.shape[0], -1).max(axis=1)[:, None, None, None] + 1e-300
-    assert np.max(np.abs(got - ref) / scale) <= 1e-12
+    assert _rel_diff(got, ref) <= PATH_24_TOL[path]
+    one = [_cuda_runs(1, False, p, clock=False, steps=1)[0] for p in ("split", path)]
+    assert _rel_diff(one[1], one[0]) <= 1e-14

@@ -34,6 +34,14 @@ else:
 PY
 )
 echo "mpiexec: $MPIEXEC ($($MPIEXEC --version 2>&1 | head -1))"
+# no hydra found: the machine's own mpi4py and mpiexec are Open MPI's (session 7, H100: mpi4py imported from the
+# system, so the wheels were not installed); Open MPI refuses root unless told, so tell it (these are throw-away
+# device machines) and let two ranks share the cores
+if ! $MPIEXEC --version 2>&1 | grep -qi hydra; then
+  export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
+  MPIEXEC="$MPIEXEC --oversubscribe"
+fi
+python3 -c "from mpi4py import MPI; print('mpi4py', MPI.Get_library_version().splitlines()[0])" 2>&1 | tail -1
 S="--set output.plots=false --set output.samples=5 --set output.checkpoints=1"
 for c in "tests/data/mpi_nuclei_stream.py" "bubble_cloud_collapse --set time.t_end=5e-7"; do
   name=$(basename "${c%% *}" .py)
