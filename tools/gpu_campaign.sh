@@ -92,6 +92,15 @@ I)  # the fluid <-> coating exchange on CUDA (cleaning_demo included), the one-b
   TAIL=14 step par_exchange 300 $PT tests/test_exchange.py
   TAIL=40 step fluid_diff 90 python3 tools/fluid_path_diff.py --device cuda
   ;;
+J)  # session 7 last: the nuclei after the helper's speed-up (d12e238 and after), MPI on one GPU, the device clock
+  PT="python3 -m pytest -q -m gpu -p no:cacheprovider --tb=short -rf"
+  TAIL=8 step gpu_nuclei 90 $PT tests/test_nuclei_coupled.py tests/test_nuclei_conversion.py tests/test_nuclei_deposit_near.py
+  TAIL=12 step bench_nuclei 170 $G bench nuclei --device cuda --arg n=256 --arg "nuclei=[10000,100000,1000000,10000000]" --json "$OUT/bench_nuclei.json"
+  [[ -d .gpu/mpi ]] || { mkdir -p .gpu; ln -sfn /tmp/gpucav-mpi .gpu/mpi; }
+  TAIL=16 step mpi_gpu 90 bash tools/mpi_nuclei_gpu.sh
+  TAIL=6 step fluid_clock 60 $PT tests/test_fluid_clock.py
+  TAIL=30 step nuclei_prof 40 python3 tools/nuclei_overhead_profile.py --device cuda --n 256 --count 1000000 --steps 3
+  ;;
 D)  # long validation runs (issues 13, 14, 17); each keeps its summary under /tmp/runs
   TAIL=10 step fig07_study 280 python3 tools/fig07_grid_study.py --cells 128 256 --device cuda --state tests/data/fig07_bem_handoff_nodes.npz --out /tmp/runs/fig07_study
   TAIL=8 step fig18_96 150 $G run fig18_bubble_pressure_field --device cuda --no-progress --out /tmp/runs/fig18_96 --param cells=96
