@@ -111,3 +111,18 @@ def test_nucleus_added_after_the_sample_sees_its_equilibrium_pressure():
     for arr in (s.p_new.numpy(), s.p_old.numpy()):
         assert np.array_equal(arr[1:], [1.5e6, 1.5e6]) and abs(arr[0] / 2e5 - 1) < 1e-12  # the sampled one kept
     assert np.array_equal(s.u_s.numpy()[1:], [[0.0, 0.0, 3.0]] * 2) and np.array_equal(s.u_s.numpy()[0], [0.0, 0.0, 0.0])
+
+
+def test_stencil_half_width_is_ceil_of_three_sigma_over_dx_without_round_off():
+    # issue 11's stencil +-ceil(3 sigma / dx): on the bench's cubic cells dx_ref = (dx^3)^(1/3) is dx (1 + ~1e-15),
+    # so sigma = dx sat a hair above dx and ceil gave 4 (9^3 stencils instead of 7^3); prepare_nuclei's
+    # half-width takes the ratio 1e-12 low.  Expected exactly: kernel_width 1 -> 3, 1.5 -> ceil(4.5) = 5,
+    # a nucleus of R = 1.2 dx at width 1 -> ceil(3.6) = 4 (sigma = R > dx_ref).
+    n, dx = 8, 1e-3 / 64  # the bench's cell (gpucav/benches/nuclei.py DX)
+    assert np.ceil(3.0 * (dx * dx * dx) ** (1.0 / 3.0) / dx) == 4  # the round-off the test is about (host pow)
+    g = GridInfo((0, 0, 0), (n * dx,) * 3, (n, n, n), (2, 2, 2), (0,) * 6)
+    for width, R, S in ((1.0, 0.02 * dx, 3), (1.5, 0.02 * dx, 5), (1.0, 1.2 * dx, 4)):
+        s = NucleiSolver(NucleiConfig(kernel_width=width), WATER, g, capacity=1)
+        s.add(np.array([[0.5 * n * dx] * 3]), np.array([R]), np.zeros((1, 3)), np.array([1e5]))
+        s.prepare()
+        assert int(s.maxima.numpy()[0]) == S, (width, R, int(s.maxima.numpy()[0]))

@@ -165,7 +165,7 @@ class NucleiConfig:
     self_correction: bool = True  # remove the bubble's own deposited near field from p_enc (Maeda & Colonius 2018)
     correction_lag: float = 1.0  # the self-correction relaxes to its incompressible value over lag * sigma / c (0: at once) [-]
     kernel_width: float = 1.0  # sigma = kernel_width * max(dx_ref, R), dx_ref = (dx dy dz)^(1/3) [-]
-    max_stencil: int = 6  # cap on the stencil half-width ceil(3 sigma / dx) [cells]
+    max_stencil: int = 6  # cap on the stencil half-width ceil(3 sigma / dx) (of the ratio 1e-12 low) [cells]
     move: bool = True  # integrate the motion (eq. 16); False pins the nuclei
     sound_speed: BubbleSoundSpeed = BubbleSoundSpeed.LIQUID  # c of eq. 15 (see BubbleSoundSpeed)
     lift_coefficient: float = 0.5  # C_L of eq. 16 [-]

@@ -12,7 +12,9 @@ of the deposited volume; the coupled step limit of NucleiSolver.max_dt).
 
 Kernel weights (the same for sampling and deposit): bubble b with centre x_b and
 width sigma_b = factor * max(dx_ref, R_b) covers the cells i_a in
-[home_a - S_a, home_a + S_a], S_a = min(ceil(3 sigma_b / dx_a), S_max), with
+[home_a - S_a, home_a + S_a], S_a = min(ceil(3 sigma_b / dx_a), S_max) (the ratio taken
+1e-12 relative low: round-off above an integer adds no cell, e.g. on cubic cells
+dx_ref = (dx^3)^(1/3) = dx (1 + 6e-16)), with
 weight prod_a g_a(i_a) / Z_a, g_a(i) = exp(-(x_a(i) - x_b,a)^2 / (2 sigma_b^2)) at
 the cell centre and Z_a = sum of g_a over the stencil, so the weights sum to 1
 exactly per bubble (up to round-off).  Stencil cells outside the interior fold back

@@ -101,7 +101,9 @@ def build(real, ns) -> None:
 
     @wp.func(module=M)
     def half_width(sig: f64, dx: f64, smax: int):
-        return wp.min(int(wp.ceil(f64(3.0) * sig / dx)), smax)
+        """S = ceil(3 sigma / dx), capped at smax; the ratio is taken 1e-12 (relative) low, so that round-off just
+        above an integer does not add a cell (3 sigma / dx = 3 (1 + 6e-16) gave S = 4 for sigma = dx)."""
+        return wp.min(int(wp.ceil(f64(3.0) * sig / dx * f64(0.999999999999))), smax)
 
     @wp.func(module=M)
     def deposited_radius(v: f64):

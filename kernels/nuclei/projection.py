@@ -70,7 +70,9 @@ def build(real, ns) -> None:
 
     @wp.func(module=M)
     def half_width(sig: f64, dx: f64, smax: int):
-        return wp.min(int(wp.ceil(f64(3.0) * sig / dx)), smax)
+        """S = ceil(3 sigma / dx), capped at smax; the ratio is taken 1e-12 (relative) low, so that round-off just
+        above an integer does not add a cell (3 sigma / dx = 3 (1 + 6e-16) gave S = 4 for sigma = dx)."""
+        return wp.min(int(wp.ceil(f64(3.0) * sig / dx * f64(0.999999999999))), smax)
 
     @wp.func(module=M)
     def deposited_radius(v: f64):
@@ -110,6 +112,7 @@ def build(real, ns) -> None:
             keys[b] = ncell
             return
         x = pos[b]
+        # dx_ref = (dx dy dz)^(1/3): on cubic cells dx (1 + ~1e-15), which half_width's 1e-12 keeps from adding a cell
         dxr = wp.pow(dx[0] * dx[1] * dx[2], f64(1.0) / f64(3.0))
         sig = factor * wp.max(dxr, R[b])
         sigma[b] = sig
