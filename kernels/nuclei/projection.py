@@ -6,8 +6,8 @@ import warp as wp
 
 f64 = wp.float64
 
-#: largest stencil half-width the kernels take (NucleiConfig.max_stencil's upper bound): sample_stencil keeps each
-#: axis' normalised weights in a local vector of 2 SCAP + 1 entries
+#: largest stencil half-width the kernels take (NucleiConfig.max_stencil's upper bound): sample_stencil keeps the
+#: x axis' normalised weights in a local vector of 2 SCAP + 1 entries (520 bytes of a thread's local memory)
 SCAP = 32
 AxisWeights = wp.types.vector(length=2 * SCAP + 1, dtype=f64)
 
@@ -147,8 +147,9 @@ def build(real, ns) -> None:
         """The sampling of bubble b (sample_fluid and the MPI block's sample_fluid_block, so that both compute it
         term for term in the same order): p = w[ip], u = w[iu..iu+2] at the folded cell (k, j, i) + h, the void
         fraction wa[ia] at (k, j, i) + ha; cell indices global (whole-grid lo, dx, n).  Per stencil cell it reads 17
-        values (the x neighbours of p, u_y, u_z carried along the row) and evaluates no exponential (the 1D weights
-        are computed once): the same numbers in the same order as the per-cell form (23 reads, 3 exps), bitwise.
+        values (the x neighbours of p, u_y, u_z carried along the row) and evaluates no exponential (the x weights
+        are computed once, y and z per row): the same numbers in the same order as the per-cell form (23 reads,
+        an exp per cell), bitwise.
         A summation by parts (the difference weights (W_{i-1} - W_{i+1}) / 2 dx on p, u instead of central
         differences of p, u under W) would read 5 values a cell, with other round-off and care at the folds."""
         if active[b] == 0:
@@ -165,29 +166,22 @@ def build(real, ns) -> None:
         u = wp.vec3d(f64(0.0), f64(0.0), f64(0.0))
         gp = wp.vec3d(f64(0.0), f64(0.0), f64(0.0))
         om = wp.vec3d(f64(0.0), f64(0.0), f64(0.0))
-        # the normalised 1D weights g_a / Z_a of the stencil's indices, once per nucleus (the products below take
-        # them in the order of the per-cell evaluation they replace: g_x / Z_x * (g_y / Z_y) * (g_z / Z_z))
+        # the normalised x weights g_x / Z_x of the stencil's indices, once per nucleus (in a local vector: the
+        # innermost loop's weight, the one evaluated per cell before); the y and z ones per row / plane as before
+        # (the products take them in the order of the per-cell evaluation: g_x / Z_x * (g_y / Z_y) * (g_z / Z_z))
         x0 = hc[0] - sx
-        y0 = hc[1] - sy
-        z0 = hc[2] - sz
         wx = AxisWeights()
-        wy = AxisWeights()
-        wz = AxisWeights()
         for m in range(2 * sx + 1):
             wx[m] = gauss(x0 + m, lo[0], dx[0], x[0], sig) / z[0]
-        for m in range(2 * sy + 1):
-            wy[m] = gauss(y0 + m, lo[1], dx[1], x[1], sig) / z[1]
-        for m in range(2 * sz + 1):
-            wz[m] = gauss(z0 + m, lo[2], dx[2], x[2], sig) / z[2]
         tx = f64(2.0) * dx[0]
         ty = f64(2.0) * dx[1]
         tz = f64(2.0) * dx[2]
-        for kk in range(z0, hc[2] + sz + 1):
-            ez = wz[kk - z0]
+        for kk in range(hc[2] - sz, hc[2] + sz + 1):
+            ez = gauss(kk, lo[2], dx[2], x[2], sig) / z[2]
             k = fold(kk, n[2])
             s2 = fold_sign(kk, n[2])
-            for jj in range(y0, hc[1] + sy + 1):
-                ey = wy[jj - y0]
+            for jj in range(hc[1] - sy, hc[1] + sy + 1):
+                ey = gauss(jj, lo[1], dx[1], x[1], sig) / z[1]
                 j = fold(jj, n[1])
                 s1 = fold_sign(jj, n[1])
                 # p, u_y, u_z at the folded cells i - 1, i, i + 1 of the x row: where the next folded i is the
