@@ -37,9 +37,12 @@ echo "mpiexec: $MPIEXEC ($($MPIEXEC --version 2>&1 | head -1))"
 # no hydra found: the machine's own mpi4py and mpiexec are Open MPI's (session 7, H100: mpi4py imported from the
 # system, so the wheels were not installed); Open MPI refuses root unless told, so tell it (these are throw-away
 # device machines) and let two ranks share the cores
+# Open MPI's ranks did not find numpy with a bare `python3` (session 7, H100: another interpreter on the ranks'
+# PATH), so the ranks get this interpreter's absolute path and Open MPI forwards the environment that matters
+PY=$(python3 -c "import sys; print(sys.executable)")
 if ! $MPIEXEC --version 2>&1 | grep -qi hydra; then
   export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
-  MPIEXEC="$MPIEXEC --oversubscribe"
+  MPIEXEC="$MPIEXEC --oversubscribe -x PATH -x PYTHONPATH -x LD_LIBRARY_PATH -x PYTHONUNBUFFERED"
 fi
 python3 -c "from mpi4py import MPI; print('mpi4py', MPI.Get_library_version().splitlines()[0])" 2>&1 | tail -1
 S="--set output.plots=false --set output.samples=5 --set output.checkpoints=1"
@@ -49,7 +52,7 @@ for c in "tests/data/mpi_nuclei_stream.py" "bubble_cloud_collapse --set time.t_e
   python3 -m gpucav.cli run $c $S --device $DEV --no-progress --out /tmp/mpin1_$name > "$OUT/mpin1_$name.log" 2>&1
   echo "1 rank  $name rc=$? $(python3 -c "import time; print(f'{time.time() - $t0:.1f} s')")"
   t0=$(date +%s.%N)
-  $MPIEXEC -n 2 python3 -m gpucav.cli run $c $S --device $DEV --no-progress --out /tmp/mpin2_$name > "$OUT/mpin2_$name.log" 2>&1
+  $MPIEXEC -n 2 "$PY" -m gpucav.cli run $c $S --device $DEV --no-progress --out /tmp/mpin2_$name > "$OUT/mpin2_$name.log" 2>&1
   echo "2 ranks $name rc=$? $(python3 -c "import time; print(f'{time.time() - $t0:.1f} s')")"; tail -2 "$OUT/mpin2_$name.log"
   python3 tools/mpi_compare.py /tmp/mpin1_$name /tmp/mpin2_$name
 done
