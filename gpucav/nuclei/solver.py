@@ -259,7 +259,7 @@ class NucleiSolver:
     def fill_gather_rows(self, reach: int):
         """The gather's per-nucleus rows (projection.DepositRows) in sorted order (after the deposit's sort):
         kernel tables of 2 reach + 1 columns per axis, the array grown when the reach grows
-        (capacity x (96 + 24 (2 reach + 1)) bytes: reach 3, 264 B a nucleus)."""
+        (capacity x (88 + 24 (2 reach + 1)) bytes: reach 3, 256 B a nucleus)."""
         width = 2 * reach + 1
         if self.gather_rows is None or width > self._gather_width:
             self.gather_rows, self._gather_width = deposit_rows_alloc(self.capacity, width, self.device), width

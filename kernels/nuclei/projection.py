@@ -34,7 +34,7 @@ class DepositRows:
 
 def deposit_rows_alloc(rows: int, width: int, device) -> DepositRows:
     """A DepositRows of ``rows`` nuclei with kernel tables of ``width`` (>= 2 reach + 1) columns per axis:
-    rows x (96 + 24 width) bytes (width 7: 264 B a nucleus, 2.6 GB for 10^7)."""
+    rows x (88 + 24 width) bytes (width 7: 256 B a nucleus, 2.56 GB for 10^7)."""
     d = DepositRows()
     z = lambda dt, shape=rows: wp.empty(shape, dtype=dt, device=device)  # noqa: E731
     d.home, d.span, d.wgt, d.zprod = z(wp.vec3i), z(wp.vec3i), z(f64, (rows, 3, width)), z(f64)
