@@ -66,8 +66,8 @@ instance; scalar parameters live in the float array ``prm`` and the int array
 the F-bar scatter / gather (always in 2D; in 3D fast on a GPU but ~40x longer to
 compile on a CPU, where they stay runtime loops).  The unrolled loops visit the
 nodes in the runtime loops' order.  On an H100 (float32, 1e6 particles) the
-unrolled F-bar scatter and the stress update took 0.59 / 0.37 ms as runtime
-loops against 0.34 / 0.15 ms in the frozen pre-unification 3D code.
+F-bar scatter and the stress update took 0.59 / 0.37 ms as runtime loops, 0.33 /
+0.18 ms unrolled, against 0.34 / 0.15 ms in the frozen pre-unification 3D code.
 """
 
 
