@@ -51,7 +51,7 @@ def test_near_mask_gather_bitwise_equals_full_gather():
     nu.sample_fluid(fl)
     v = nu.view
     names = ("p_new", "u_s", "gp_s", "om_s", "a_s")
-    args = [s.field, s.pos, s.active, s.sigma, s.home, s.znorm, 2 * v.nmat + 3, 2 * v.nmat, s._lo, s._dx, s._n, s._h,
+    args = [s.field, s._diffs, s.pos, s.active, s.sigma, s.home, s.znorm, 2 * v.nmat + 3, 2 * v.nmat, s._lo, s._dx, s._n, s._h,
             int(s.cfg.max_stencil)]
     ref = [wp.zeros_like(getattr(s, a)) for a in names]
     mine = [wp.zeros_like(getattr(s, a)) for a in names]

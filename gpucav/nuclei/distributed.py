@@ -260,9 +260,12 @@ class DistributedNucleiSolver(NucleiSolver):
         wide, box = self._wide(w, nmat, self.global_reach() + 1)
         wide = wp.array(wide, dtype=wp.float64, device=self.device)
         off = wp.vec3i(*(-box[0][a] for a in range(3)))
+        dd = wp.zeros((6,) + tuple(wide.shape[1:]), dtype=wp.float64, device=self.device)
+        wp.launch(self.kb.wide_differences, dim=tuple(max(x - 2, 0) for x in wide.shape[1:]), device=self.device,
+                  inputs=[wide, self._dx], outputs=[dd])
         wp.launch(self.kb.sample_fluid_block, dim=self.capacity, device=self.device,
-                  inputs=[wide, self.pos, self.active, self.sigma, self.home, self.znorm, self._lo, self._dx, self._n,
-                          off, int(c.max_stencil)],
+                  inputs=[wide, dd, self.pos, self.active, self.sigma, self.home, self.znorm, self._lo, self._dx,
+                          self._n, off, int(c.max_stencil)],
                   outputs=[self.p_new, self.u_s, self.gp_s, self.om_s, self.a_s])
         self._correct_sample(dt)
 

@@ -91,6 +91,7 @@ class NucleiSolver:
         self.maxima = z(wp.int32, 1)
         self._near = self._lb = None  # deposit's grid masks (cells near a nucleus) and row bounds (first call)
         self.gather_rows, self._gather_width = None, 0  # the deposit's per-nucleus rows in gather order
+        self._diffs = None  # the sample's per-cell differences (cell_differences)
         self.rate = z(f64, 1)
         self.omega = z(f64, 1)  # largest coupled oscillation frequency omega_c after the last step [1/s]
         self.grid_rates = z(f64, 3)  # step_limit 'grid': max |alpha'|, max |alpha''|, max 4 pi rho_R / (1 - alpha)
@@ -186,11 +187,23 @@ class NucleiSolver:
         # threads in home-cell order (each nucleus samples the same; on a GPU a warp's reads of the fluid then
         # fall on neighbouring cells instead of 32 random ones)
         wp.utils.radix_sort_pairs(self.keys, self.order, self.capacity)
+        dd = self.cell_differences(w, nmat)
         wp.launch(k.sample_fluid_sorted, dim=self.capacity, device=self.device,
-                  inputs=[self.order, w, self.field, self.pos, self.active, self.sigma, self.home, self.znorm,
+                  inputs=[self.order, w, self.field, dd, self.pos, self.active, self.sigma, self.home, self.znorm,
                           2 * nmat + 3, 2 * nmat, self._lo, self._dx, self._n, self._h, int(c.max_stencil)],
                   outputs=[self.p_new, self.u_s, self.gp_s, self.om_s, self.a_s])
         self._correct_sample(dt)
+
+    def cell_differences(self, w, nmat: int):
+        """The sample's per-cell differences of p and vorticity (projection.sample_differences) of the fluid
+        primitives ``w``, on every interior cell: 6 float64 rows shaped like w (256^3: 0.84 GB), made once."""
+        shape = (6,) + tuple(w.shape[1:])
+        if self._diffs is None or tuple(self._diffs.shape) != shape:
+            self._diffs = wp.zeros(shape, dtype=wp.float64, device=self.device)
+        nx, ny, nz = self.grid.cells
+        wp.launch(self.k.sample_differences, dim=(nz, ny, nx), device=self.device,
+                  inputs=[w, 2 * nmat + 3, 2 * nmat, self._h, self._dx], outputs=[self._diffs])
+        return self._diffs
 
     def _correct_sample(self, dt: float) -> None:
         """After a sample: the self-influence correction of p_enc (relaxing over the flow step dt), and on the

@@ -38,18 +38,26 @@ def block_kernels_for(real) -> SimpleNamespace:
     base = kernels_for(real)
     ns = SimpleNamespace(real=real, module=f"gpucav_nuclei_blocks_{real.__name__}")
     M = ns.module
-    sample_stencil, gather_cell = base.sample_stencil, base.gather_cell
+    sample_stencil, gather_cell, cell_differences = base.sample_stencil, base.gather_cell, base.cell_differences
 
     @wp.kernel(module=M, enable_backward=False)
-    def sample_fluid_block(wide: wp.array4d(dtype=f64), pos: wp.array(dtype=wp.vec3d),
+    def sample_fluid_block(wide: wp.array4d(dtype=f64), dd: wp.array4d(dtype=f64), pos: wp.array(dtype=wp.vec3d),
                            active: wp.array(dtype=wp.int32), sigma: wp.array(dtype=f64),
                            home: wp.array(dtype=wp.vec3i), znorm: wp.array(dtype=wp.vec3d), lo: wp.vec3d,
                            dx: wp.vec3d, n: wp.vec3i, off: wp.vec3i, smax: int,
                            p_s: wp.array(dtype=f64), u_s: wp.array(dtype=wp.vec3d), gp_s: wp.array(dtype=wp.vec3d),
                            om_s: wp.array(dtype=wp.vec3d), a_s: wp.array(dtype=f64)):
-        """projection.sample_fluid with p = wide[0], u = wide[1..3], alpha = wide[4] at global index + off."""
-        sample_stencil(wp.tid(), wide, 0, 1, off, wide, 4, off, pos, active, sigma, home, znorm, lo, dx, n, smax,
-                       p_s, u_s, gp_s, om_s, a_s)
+        """projection.sample_fluid with p = wide[0], u = wide[1..3], alpha = wide[4] and the cell differences dd (of
+        wide, wide_differences) at global index + off."""
+        sample_stencil(wp.tid(), wide, 0, 1, off, wide, 4, off, dd, off, pos, active, sigma, home, znorm, lo, dx, n,
+                       smax, p_s, u_s, gp_s, om_s, a_s)
+
+    @wp.kernel(module=M, enable_backward=False)
+    def wide_differences(wide: wp.array4d(dtype=f64), dx: wp.vec3d, dd: wp.array4d(dtype=f64)):
+        """projection.cell_differences of the wide array's cells that have both neighbours in it (launch over its
+        shape less 2 per axis: the sample reads cells within the reach, one inside the wide box's edge)."""
+        k, j, i = wp.tid()
+        cell_differences(wide, 0, 1, i + 1, j + 1, k + 1, wp.vec3i(0, 0, 0), dx, dd)
 
     @wp.kernel(module=M, enable_backward=False)
     def deposit_gather_block(start: wp.array(dtype=wp.int32), end: wp.array(dtype=wp.int32),
@@ -62,6 +70,7 @@ def block_kernels_for(real) -> SimpleNamespace:
         gather_cell(k, j, i, blo, start, end, elo, en, rows, dx, n, reach, field)
 
     ns.sample_fluid_block, ns.deposit_gather_block = sample_fluid_block, deposit_gather_block
+    ns.wide_differences = wide_differences
     return ns
 
 

@@ -138,18 +138,53 @@ def build(real, ns) -> None:
         return f64(w[v, k + h[2], j + h[1], i + h[0]])
 
     @wp.func(module=M)
+    def cell_differences(w: wp.array4d(dtype=Any), ip: int, iu: int, i: int, j: int, k: int, h: wp.vec3i,
+                         dx: wp.vec3d, dd: wp.array4d(dtype=f64)):
+        """dd[:, k + h, j + h, i + h] of cell (k, j, i) of w (offset h): the central differences of p = w[ip] along
+        x, y, z (not yet over 2 dx: the sample divides its weighted term by 2 dx) and the vorticity
+        (dw/dy - dv/dz, du/dz - dw/dx, dv/dx - du/dy) of u = w[iu..iu+2]: what sample_stencil's per-cell terms
+        took of the cell's neighbours, in the same expressions, computed once per cell instead of once per
+        (cell, nucleus) pair."""
+        tx = f64(2.0) * dx[0]
+        ty = f64(2.0) * dx[1]
+        tz = f64(2.0) * dx[2]
+        kh = k + h[2]
+        jh = j + h[1]
+        ih = i + h[0]
+        dd[0, kh, jh, ih] = wval(w, ip, i + 1, j, k, h) - wval(w, ip, i - 1, j, k, h)
+        dd[1, kh, jh, ih] = wval(w, ip, i, j + 1, k, h) - wval(w, ip, i, j - 1, k, h)
+        dd[2, kh, jh, ih] = wval(w, ip, i, j, k + 1, h) - wval(w, ip, i, j, k - 1, h)
+        dwdy = (wval(w, iu + 2, i, j + 1, k, h) - wval(w, iu + 2, i, j - 1, k, h)) / ty
+        dvdz = (wval(w, iu + 1, i, j, k + 1, h) - wval(w, iu + 1, i, j, k - 1, h)) / tz
+        dudz = (wval(w, iu, i, j, k + 1, h) - wval(w, iu, i, j, k - 1, h)) / tz
+        dwdx = (wval(w, iu + 2, i + 1, j, k, h) - wval(w, iu + 2, i - 1, j, k, h)) / tx
+        dvdx = (wval(w, iu + 1, i + 1, j, k, h) - wval(w, iu + 1, i - 1, j, k, h)) / tx
+        dudy = (wval(w, iu, i, j + 1, k, h) - wval(w, iu, i, j - 1, k, h)) / ty
+        dd[3, kh, jh, ih] = dwdy - dvdz
+        dd[4, kh, jh, ih] = dudz - dwdx
+        dd[5, kh, jh, ih] = dvdx - dudy
+
+    @wp.kernel(module=M, enable_backward=False)
+    def sample_differences(w: wp.array4d(dtype=real), ip: int, iu: int, h: wp.vec3i, dx: wp.vec3d,
+                           dd: wp.array4d(dtype=f64)):
+        """cell_differences of every interior cell (launch over the interior; dd shaped like w: 6 rows)."""
+        k, j, i = wp.tid()
+        cell_differences(w, ip, iu, i, j, k, h, dx, dd)
+
+    @wp.func(module=M)
     def sample_stencil(b: int, w: wp.array4d(dtype=Any), ip: int, iu: int, h: wp.vec3i, wa: wp.array4d(dtype=f64),
-                       ia: int, ha: wp.vec3i, pos: wp.array(dtype=wp.vec3d), active: wp.array(dtype=wp.int32),
+                       ia: int, ha: wp.vec3i, dd: wp.array4d(dtype=f64), hd: wp.vec3i,
+                       pos: wp.array(dtype=wp.vec3d), active: wp.array(dtype=wp.int32),
                        sigma: wp.array(dtype=f64), home: wp.array(dtype=wp.vec3i), znorm: wp.array(dtype=wp.vec3d),
                        lo: wp.vec3d, dx: wp.vec3d, n: wp.vec3i, smax: int,
                        p_s: wp.array(dtype=f64), u_s: wp.array(dtype=wp.vec3d), gp_s: wp.array(dtype=wp.vec3d),
                        om_s: wp.array(dtype=wp.vec3d), a_s: wp.array(dtype=f64)):
         """The sampling of bubble b (sample_fluid and the MPI block's sample_fluid_block, so that both compute it
         term for term in the same order): p = w[ip], u = w[iu..iu+2] at the folded cell (k, j, i) + h, the void
-        fraction wa[ia] at (k, j, i) + ha; cell indices global (whole-grid lo, dx, n).  Per stencil cell it reads 17
-        values (the x neighbours of p, u_y, u_z carried along the row) and evaluates no exponential (the x weights
-        are computed once, y and z per row): the same numbers in the same order as the per-cell form (23 reads,
-        an exp per cell), bitwise.
+        fraction wa[ia] at (k, j, i) + ha, the cell's differences (cell_differences) dd[0..5] at (k, j, i) + hd;
+        cell indices global (whole-grid lo, dx, n).  Per stencil cell it reads 11 values and divides 3 times, and
+        evaluates no exponential (the x weights are computed once, y and z per row): the same numbers in the same
+        order as the per-cell form (23 reads, 9 divisions, an exp per cell), bitwise.
         A summation by parts (the difference weights (W_{i-1} - W_{i+1}) / 2 dx on p, u instead of central
         differences of p, u under W) would read 5 values a cell, with other round-off and care at the folds."""
         if active[b] == 0:
@@ -184,62 +219,23 @@ def build(real, ns) -> None:
                 ey = gauss(jj, lo[1], dx[1], x[1], sig) / z[1]
                 j = fold(jj, n[1])
                 s1 = fold_sign(jj, n[1])
-                # p, u_y, u_z at the folded cells i - 1, i, i + 1 of the x row: where the next folded i is the
-                # last one + 1 (everywhere but at a mirror) two of the three are the last cell's, so one read each
-                last = int(-8)
-                pm = f64(0.0)
-                pc = f64(0.0)
-                pp = f64(0.0)
-                vm = f64(0.0)
-                vc = f64(0.0)
-                vp = f64(0.0)
-                qm = f64(0.0)
-                qc = f64(0.0)
-                qp = f64(0.0)
                 for ii in range(x0, hc[0] + sx + 1):
                     e = wx[ii - x0] * ey * ez
                     i = fold(ii, n[0])
                     s0 = fold_sign(ii, n[0])
-                    if i == last + 1:
-                        pm = pc
-                        pc = pp
-                        pp = wval(w, ip, i + 1, j, k, h)
-                        vm = vc
-                        vc = vp
-                        vp = wval(w, iu + 1, i + 1, j, k, h)
-                        qm = qc
-                        qc = qp
-                        qp = wval(w, iu + 2, i + 1, j, k, h)
-                    else:
-                        pm = wval(w, ip, i - 1, j, k, h)
-                        pc = wval(w, ip, i, j, k, h)
-                        pp = wval(w, ip, i + 1, j, k, h)
-                        vm = wval(w, iu + 1, i - 1, j, k, h)
-                        vc = wval(w, iu + 1, i, j, k, h)
-                        vp = wval(w, iu + 1, i + 1, j, k, h)
-                        qm = wval(w, iu + 2, i - 1, j, k, h)
-                        qc = wval(w, iu + 2, i, j, k, h)
-                        qp = wval(w, iu + 2, i + 1, j, k, h)
-                    last = i
-                    p += e * pc
+                    p += e * wval(w, ip, i, j, k, h)
                     al += e * wval(wa, ia, i, j, k, ha)
-                    uc = wval(w, iu, i, j, k, h)
-                    u[0] = u[0] + e * s0 * uc
-                    u[1] = u[1] + e * s1 * vc
-                    u[2] = u[2] + e * s2 * qc
-                    gp[0] = gp[0] + e * s0 * (pp - pm) / tx
-                    gp[1] = gp[1] + e * s1 * (wval(w, ip, i, j + 1, k, h) - wval(w, ip, i, j - 1, k, h)) / ty
-                    gp[2] = gp[2] + e * s2 * (wval(w, ip, i, j, k + 1, h) - wval(w, ip, i, j, k - 1, h)) / tz
-                    # vorticity (dw/dy - dv/dz, du/dz - dw/dx, dv/dx - du/dy)
-                    dwdy = (wval(w, iu + 2, i, j + 1, k, h) - wval(w, iu + 2, i, j - 1, k, h)) / ty
-                    dvdz = (wval(w, iu + 1, i, j, k + 1, h) - wval(w, iu + 1, i, j, k - 1, h)) / tz
-                    dudz = (wval(w, iu, i, j, k + 1, h) - wval(w, iu, i, j, k - 1, h)) / tz
-                    dwdx = (qp - qm) / tx
-                    dvdx = (vp - vm) / tx
-                    dudy = (wval(w, iu, i, j + 1, k, h) - wval(w, iu, i, j - 1, k, h)) / ty
-                    om[0] = om[0] + e * s1 * s2 * (dwdy - dvdz)
-                    om[1] = om[1] + e * s0 * s2 * (dudz - dwdx)
-                    om[2] = om[2] + e * s0 * s1 * (dvdx - dudy)
+                    u[0] = u[0] + e * s0 * wval(w, iu, i, j, k, h)
+                    u[1] = u[1] + e * s1 * wval(w, iu + 1, i, j, k, h)
+                    u[2] = u[2] + e * s2 * wval(w, iu + 2, i, j, k, h)
+                    # central differences of p and the vorticity (dw/dy - dv/dz, du/dz - dw/dx, dv/dx - du/dy)
+                    # of the cell, precomputed per cell (cell_differences: the same expressions)
+                    gp[0] = gp[0] + e * s0 * dd[0, k + hd[2], j + hd[1], i + hd[0]] / tx
+                    gp[1] = gp[1] + e * s1 * dd[1, k + hd[2], j + hd[1], i + hd[0]] / ty
+                    gp[2] = gp[2] + e * s2 * dd[2, k + hd[2], j + hd[1], i + hd[0]] / tz
+                    om[0] = om[0] + e * s1 * s2 * dd[3, k + hd[2], j + hd[1], i + hd[0]]
+                    om[1] = om[1] + e * s0 * s2 * dd[4, k + hd[2], j + hd[1], i + hd[0]]
+                    om[2] = om[2] + e * s0 * s1 * dd[5, k + hd[2], j + hd[1], i + hd[0]]
         p_s[b] = p
         u_s[b] = u
         gp_s[b] = gp
@@ -247,7 +243,8 @@ def build(real, ns) -> None:
         a_s[b] = al
 
     @wp.kernel(module=M, enable_backward=False)
-    def sample_fluid(w: wp.array4d(dtype=real), field: wp.array4d(dtype=f64), pos: wp.array(dtype=wp.vec3d),
+    def sample_fluid(w: wp.array4d(dtype=real), field: wp.array4d(dtype=f64), dd: wp.array4d(dtype=f64),
+                     pos: wp.array(dtype=wp.vec3d),
                      active: wp.array(dtype=wp.int32), sigma: wp.array(dtype=f64), home: wp.array(dtype=wp.vec3i),
                      znorm: wp.array(dtype=wp.vec3d), ip: int, iu: int, lo: wp.vec3d, dx: wp.vec3d, n: wp.vec3i,
                      h: wp.vec3i, smax: int,
@@ -256,12 +253,12 @@ def build(real, ns) -> None:
         """Kernel-weighted averages over the bubble's stencil (folded at the faces): p, u, grad p (central
         differences), vorticity, void fraction (the deposited field's row 0).  Normal components flip across a
         mirror; vorticity is a pseudovector, so its component d flips with the mirrors of the other two axes."""
-        sample_stencil(wp.tid(), w, ip, iu, h, field, 0, wp.vec3i(0, 0, 0), pos, active, sigma, home, znorm, lo, dx,
-                       n, smax, p_s, u_s, gp_s, om_s, a_s)
+        sample_stencil(wp.tid(), w, ip, iu, h, field, 0, wp.vec3i(0, 0, 0), dd, h, pos, active, sigma, home, znorm,
+                       lo, dx, n, smax, p_s, u_s, gp_s, om_s, a_s)
 
     @wp.kernel(module=M, enable_backward=False)
     def sample_fluid_sorted(order: wp.array(dtype=wp.int32), w: wp.array4d(dtype=real), field: wp.array4d(dtype=f64),
-                            pos: wp.array(dtype=wp.vec3d), active: wp.array(dtype=wp.int32),
+                            dd: wp.array4d(dtype=f64), pos: wp.array(dtype=wp.vec3d), active: wp.array(dtype=wp.int32),
                             sigma: wp.array(dtype=f64), home: wp.array(dtype=wp.vec3i),
                             znorm: wp.array(dtype=wp.vec3d), ip: int, iu: int, lo: wp.vec3d, dx: wp.vec3d,
                             n: wp.vec3i, h: wp.vec3i, smax: int,
@@ -269,8 +266,8 @@ def build(real, ns) -> None:
                             om_s: wp.array(dtype=wp.vec3d), a_s: wp.array(dtype=f64)):
         """sample_fluid with thread t sampling nucleus order[t] (the nuclei sorted by home cell): each nucleus
         computes the same (sample_stencil), neighbouring threads read neighbouring cells."""
-        sample_stencil(order[wp.tid()], w, ip, iu, h, field, 0, wp.vec3i(0, 0, 0), pos, active, sigma, home, znorm,
-                       lo, dx, n, smax, p_s, u_s, gp_s, om_s, a_s)
+        sample_stencil(order[wp.tid()], w, ip, iu, h, field, 0, wp.vec3i(0, 0, 0), dd, h, pos, active, sigma, home,
+                       znorm, lo, dx, n, smax, p_s, u_s, gp_s, om_s, a_s)
 
     @wp.kernel(module=M, enable_backward=False)
     def cell_ranges(keys: wp.array(dtype=wp.int32), count: int, start: wp.array(dtype=wp.int32),
