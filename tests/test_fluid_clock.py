@@ -202,11 +202,14 @@ def test_cuda_graph_of_k_steps_equals_the_host_loop(path):
     assert np.array_equal(host[0], loop[0]) and np.array_equal(host[0], graph[0])
 
 
-# after 24 steps: split_lean and split_x match split bitwise on an H100; the pencil path's face carried in
-# registers is contracted (FMA) differently by the CUDA compiler: 1.8e-16 after one step, 4e-14 after four,
-# then a discrete switch (limiter / relaxation branch) flips between steps 4 and 8 and it stays at 7.7e-9
-# (tools/fluid_path_diff.py, H100, 6947d83): round-off amplified, not a wrong term, so pencil gets 1e-7 here
-# and the one-step check below keeps it to round-off
+# after the long run (_cuda_runs(8, True, ...): 24 steps asked, the output time at 20.5 dt stops it after 21, the
+# last one clipped): split_lean and split_x match split bitwise on an H100; pencil differed by 9.2e-9 here
+# (aaae0be).  tools/fluid_path_diff.py (H100, 6947d83; host loop, 24 full steps) shows the pencil drift at 1.8e-16
+# after one step, 4e-14 after four and 7.7e-9 from step 8 on: round-off amplified, most likely by a discrete
+# switch (limiter / relaxation branch) flipping between steps 4 and 8 (not located), the round-off itself most
+# likely from the CUDA compiler contracting (FMA) the pencil path's register-carried face differently (not
+# checked in the PTX).  So pencil gets 1e-7 here (about 10x the measured drift, not a derived bound) and the
+# one-step check below keeps every path to round-off
 PATH_24_TOL = {"split_lean": 1e-12, "split_x": 1e-12, "pencil": 1e-7}
 
 
@@ -220,7 +223,7 @@ def _rel_diff(got, ref):
 def test_cuda_one_buffer_paths_match_split(path):
     """On CUDA the one-buffer split paths give the split path's state (float64): after one step to 1e-14
     relative (same face fluxes, same summation order; a wrong term or a race would show at 1e-3 and above),
-    after 24 steps to PATH_24_TOL (on the CPU every match is bitwise)."""
+    after the 21-step run to PATH_24_TOL (on the CPU every match is bitwise)."""
     ref = _cuda_runs(8, True, "split")[0]
     got = _cuda_runs(8, True, path)[0]
     assert _rel_diff(got, ref) <= PATH_24_TOL[path]

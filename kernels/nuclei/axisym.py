@@ -9,7 +9,8 @@ cell (i, j) with centre (r_i, z_j) and volume 2 pi r_i dr dz is
     g(z) = exp(-(z - z_b)^2 / (2 sigma^2)),   Z_r = sum_i w0(r_i),   Z_z = sum_j g(z_j),
 
 (I0e(x) = exp(-x) I0(x); the azimuthal integral of exp(r r_b cos phi / sigma^2) is 2 pi I0), over the stencil
-|i - home_r| <= S_r, |j - home_z| <= S_z, S = min(ceil(3 sigma / d), S_max).  So the weights sum to 1 per bubble
+|i - home_r| <= S_r, |j - home_z| <= S_z, S = min(ceil(3 sigma / d), S_max) (the ratio taken 1e-12 relative low, as
+in 3D: half_width).  So the weights sum to 1 per bubble
 and the deposited volume sum_ij alpha_ij 2 pi r_i dr dz equals the bubble volume to round-off.  Radial vector
 components (u_r, dp/dr, the drag reaction F . e_r, and the azimuthal vorticity) average with cos(phi - phi_b),
 which turns I0 into I1: their weights are w1(r) = r exp(-(r - r_b)^2 / (2 sigma^2)) I1e(r r_b / sigma^2) over the

@@ -8,7 +8,9 @@ computes; they differ only in where the numbers sit:
   whole grid's lo, dx and cell counts); ``off`` turns a global cell index into an index of a local array;
 * ``sample_fluid_block`` reads p, u and the deposited void fraction from one ``wide`` array
   (v = 0 p, 1..3 u, 4 alpha) that covers the block grown by the stencil reach + 1 (the gradient's
-  neighbour), filled from the neighbouring blocks (gpucav.parallel.lagrange.gather_wide);
+  neighbour), filled from the neighbouring blocks (gpucav.parallel.lagrange.gather_wide), and the cell
+  differences ``dd`` that ``wide_differences`` makes of it (projection's ``cell_differences``, on every wide cell
+  with both neighbours in the wide box);
 * ``deposit_gather_block`` gathers into the block's own cells from the owned and ghost nuclei, given
   as projection's DepositRows sorted by (home cell, ident) (projection's ``deposit_rows``, the one-rank
   kernel) with ``start``/``end`` per cell of the block grown by the reach: the one-rank order, since one
