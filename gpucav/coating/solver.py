@@ -101,7 +101,8 @@ class CoatingMPM:
         self.mat: Constants = resolve(cfg.material)
         self.dim = d = 3 if cfg.geometry == Geometry.THREE_D else 2
         self.axisym = cfg.geometry == Geometry.AXISYMMETRIC
-        # unrolled 3^dim P2G/G2P stencils: always in 2D; in 3D fast on GPUs but slow to compile on CPUs
+        # unrolled 3^dim P2G/G2P and F-bar (jbar_p2g, stress_update) stencils: always in 2D; in 3D fast on GPUs but
+        # slow to compile on CPUs
         self._unroll = d == 2 or bool(device.is_cuda)
         fp = self._fp = ti.f64 if precision == "float64" else ti.f32
         self.np_fp = np.float64 if precision == "float64" else np.float32
