@@ -101,6 +101,17 @@ J)  # session 7 last: the nuclei after the helper's speed-up (d12e238 and after)
   TAIL=6 step fluid_clock 60 $PT tests/test_fluid_clock.py
   TAIL=30 step nuclei_prof 40 python3 tools/nuclei_overhead_profile.py --device cuda --n 256 --count 1000000 --steps 3
   ;;
+K)  # next session first: the nuclei sample/deposit of 44533bf / 0477374 on CUDA against the CPU, then J
+  PT="python3 -m pytest -q -m gpu -p no:cacheprovider --tb=short -rf"
+  TAIL=40 step nuclei_dev 400 python3 tools/nuclei_device_compare.py
+  TAIL=8 step gpu_nuclei 90 $PT tests/test_nuclei_coupled.py tests/test_nuclei_conversion.py
+  ;;
+L)  # the cleaning_demo device-vs-host exchange test (cut at 200 s in F), MPI on one GPU
+  PT="python3 -m pytest -q -m gpu -p no:cacheprovider --tb=short -rf"
+  TAIL=10 step par_exchange 330 $PT tests/test_exchange.py
+  [[ -d .gpu/mpi ]] || { mkdir -p .gpu; ln -sfn /tmp/gpucav-mpi .gpu/mpi; }
+  TAIL=16 step mpi_gpu 120 bash tools/mpi_nuclei_gpu.sh
+  ;;
 D)  # long validation runs (issues 13, 14, 17); each keeps its summary under /tmp/runs
   TAIL=10 step fig07_study 280 python3 tools/fig07_grid_study.py --cells 128 256 --device cuda --state tests/data/fig07_bem_handoff_nodes.npz --out /tmp/runs/fig07_study
   TAIL=8 step fig18_96 150 $G run fig18_bubble_pressure_field --device cuda --no-progress --out /tmp/runs/fig18_96 --param cells=96
