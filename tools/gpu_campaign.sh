@@ -2,7 +2,7 @@
 # One device call's campaign of named steps within a time budget (run ON the GPU machine after
 # `. .gpu/install-on-device`).  Each step logs to $OUT/<name>.log (rc and seconds printed); a step is
 # skipped when less than its own limit + 5 s of BUDGET is left.  Usage:
-#   BUDGET=570 bash tools/gpu_campaign.sh A      (A .. J: see the case block below)
+#   BUDGET=570 bash tools/gpu_campaign.sh A      (A .. L: see the case block below)
 set -u
 OUT=${OUT:-/tmp/gpucav-out}; mkdir -p "$OUT"
 export PYTHONUNBUFFERED=1

@@ -41,8 +41,10 @@ echo "mpiexec: $MPIEXEC ($($MPIEXEC --version 2>&1 | head -1))"
 # PATH), so the ranks get this interpreter's absolute path and Open MPI forwards the environment that matters
 PY=$(python3 -c "import sys; print(sys.executable)")
 if ! $MPIEXEC --version 2>&1 | grep -qi hydra; then
-  export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
-  MPIEXEC="$MPIEXEC --oversubscribe -x PATH -x PYTHONPATH -x LD_LIBRARY_PATH -x PYTHONUNBUFFERED"
+  # containers often forbid the ptrace-based single-copy shared memory of Open MPI 4's vader transport
+  export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_btl_vader_single_copy_mechanism=none
+  fwd=""; for v in PATH PYTHONPATH LD_LIBRARY_PATH PYTHONUNBUFFERED; do [[ -n ${!v:-} ]] && fwd="$fwd -x $v"; done
+  MPIEXEC="$MPIEXEC --oversubscribe$fwd"
 fi
 python3 -c "from mpi4py import MPI; print('mpi4py', MPI.Get_library_version().splitlines()[0])" 2>&1 | tail -1
 S="--set output.plots=false --set output.samples=5 --set output.checkpoints=1"
