@@ -18,7 +18,7 @@ nucleus: the fluid holds only the alpha_min trace then).  Writes ``diag.npz`` pl
 restarted at the up-conversion (R, R', p_g of the event).
 
 Usage: .venv/bin/python tools/conversion_diagnosis.py OUT [--param k=v ...] [--set k=v ...] [--device cpu|cuda]
-(per-step host copies of the whole fluid state: fine up to ~48^3; findings in /work/notes/conversion-diag.md)
+(per-step host copies of the whole fluid state: fine up to ~48^3; findings in docs/notes/issue12-conversion-diagnosis.md)
 """
 from __future__ import annotations
 
