@@ -82,16 +82,18 @@ def main(argv=None) -> int:
         mpm = Solver(cfg, select(a.device), precision=a.precision)
         dt = 0.8 * mpm.stable_dt()
         t = 0.0
-        for _ in range(a.steps):
-            mpm.substep(dt, mpm.synthetic_scale(t))
-            t += dt
-        mpm.ti.sync()
-        if a.profile:
-            ti.profiler.clear_kernel_profiler_info()
+
+        def substeps(t):
             for _ in range(a.steps):
                 mpm.substep(dt, mpm.synthetic_scale(t))
                 t += dt
             mpm.ti.sync()
+            return t
+
+        t = substeps(t)
+        if a.profile:  # the steps above were the warm-up (compiles included)
+            ti.profiler.clear_kernel_profiler_info()
+            t = substeps(t)
             ti.profiler.print_kernel_profiler_info("count")
             print(f"PROFILE {label}: {mpm.n} particles, {a.steps} sub-steps, kernel time "
                   f"{ti.profiler.get_kernel_profiler_total_time() * 1e3:.3f} ms "

@@ -23,7 +23,8 @@ step() {  # step NAME LIMIT cmd...
   echo "rc=$rc $(( $(date +%s) - t0 )) s"; tail -n "${TAIL:-20}" "$OUT/$name.log" | cut -c1-300
 }
 G="python3 -m gpucav.cli"
-PT="python3 -m pytest -q -m gpu -p no:cacheprovider --maxfail=4 --tb=short -rf"
+PTALL="python3 -m pytest -q -m gpu -p no:cacheprovider --tb=short -rf"  # every failure reported
+PT="$PTALL --maxfail=4"  # A, B, C stop after the 4th
 case ${1:-A} in
 A)
   TAIL=14 step par_coating 200 $PT tests/test_gpu_parity_coating.py
@@ -54,7 +55,7 @@ E)  # the coating's CUDA failure (which kernel, legacy too?), then the re-runs o
   TAIL=3 step diag_new_rz64_debug 90 $CD --geometry axisymmetric --precision float64 --debug
   TAIL=8 step par_coating_3d 90 $PT tests/test_gpu_parity_coating.py -k 3d
   [[ -f dedupe_old_kernels/compare_kernels.py ]] && TAIL=3 step dedupe_kernels 60 python3 dedupe_old_kernels/compare_kernels.py cuda
-  PT="python3 -m pytest -q -m gpu -p no:cacheprovider --tb=short -rf"
+  PT=$PTALL
   TAIL=14 step par_fluid 200 $PT tests/test_gpu_parity.py
   [[ -d .gpu/mpi ]] || { mkdir -p .gpu; ln -sfn ../../.gpu/mpi .gpu/mpi; }
   TAIL=16 step mpi_gpu 150 bash tools/mpi_nuclei_gpu.sh
@@ -66,12 +67,12 @@ F)  # session 7 first: the 2D float64 coating fix (4c97773/5b05511) and the near
   CD="python3 tools/coating_cuda_diag.py"
   TAIL=3 step diag_new_pl64 60 $CD --geometry planar --precision float64
   TAIL=3 step diag_new_rz64 60 $CD --geometry axisymmetric --precision float64
-  PT="python3 -m pytest -q -m gpu -p no:cacheprovider --tb=short -rf"
+  PT=$PTALL
   TAIL=14 step par_coating 200 $PT tests/test_gpu_parity_coating.py tests/test_coating_tmp_align.py tests/test_exchange.py
   TAIL=14 step gpu_nuclei 200 $PT tests/test_nuclei_coupled.py tests/test_nuclei_conversion.py tests/test_nuclei_deposit_near.py
   ;;
 G)  # timings: nuclei bench and its profile, the device clock tests, the unified vs legacy coating kernels
-  PT="python3 -m pytest -q -m gpu -p no:cacheprovider --tb=short -rf"
+  PT=$PTALL
   TAIL=10 step fluid_clock 120 $PT tests/test_fluid_clock.py
   TAIL=12 step bench_nuclei 280 $G bench nuclei --device cuda --arg n=256 --arg "nuclei=[10000,100000,1000000,10000000]" --json "$OUT/bench_nuclei.json"
   TAIL=30 step nuclei_prof 80 python3 tools/nuclei_overhead_profile.py --device cuda --n 256 --count 1000000 --steps 3
@@ -80,7 +81,7 @@ G)  # timings: nuclei bench and its profile, the device clock tests, the unified
   TAIL=24 step prof_coat_legacy 45 $CD --solver legacy
   ;;
 H)  # issue 10: coating parity after the unrolled F-bar stencils (2a66bd5), the benchmark against the frozen code
-  PT="python3 -m pytest -q -m gpu -p no:cacheprovider --tb=short -rf"
+  PT=$PTALL
   TAIL=14 step par_coating 220 $PT tests/test_gpu_parity_coating.py tests/test_coating_tmp_align.py
   TAIL=6 step bench_coat_1e6 100 $G bench coating --device cuda --arg particles=1000000 --arg legacy=tools/bench_legacy --json "$OUT/bench_coating_1e6.json"
   TAIL=6 step bench_coat_1e7 160 $G bench coating --device cuda --arg particles=10000000 --arg legacy=tools/bench_legacy --json "$OUT/bench_coating_1e7.json"
@@ -88,12 +89,12 @@ H)  # issue 10: coating parity after the unrolled F-bar stencils (2a66bd5), the 
   TAIL=24 step prof_coat_new 45 python3 tools/coating_cuda_diag.py --profile --geometry 3d --precision float32 --particles 1000000 --steps 20 --solver new
   ;;
 I)  # the fluid <-> coating exchange on CUDA (cleaning_demo included), the one-buffer paths' drift from split
-  PT="python3 -m pytest -q -m gpu -p no:cacheprovider --tb=short -rf"
+  PT=$PTALL
   TAIL=14 step par_exchange 300 $PT tests/test_exchange.py
   TAIL=40 step fluid_diff 90 python3 tools/fluid_path_diff.py --device cuda
   ;;
 J)  # session 7 last: the nuclei after the helper's speed-up (d12e238 and after), MPI on one GPU, the device clock
-  PT="python3 -m pytest -q -m gpu -p no:cacheprovider --tb=short -rf"
+  PT=$PTALL
   TAIL=8 step gpu_nuclei 90 $PT tests/test_nuclei_coupled.py tests/test_nuclei_conversion.py tests/test_nuclei_deposit_near.py
   TAIL=12 step bench_nuclei 170 $G bench nuclei --device cuda --arg n=256 --arg "nuclei=[10000,100000,1000000,10000000]" --json "$OUT/bench_nuclei.json"
   [[ -d .gpu/mpi ]] || { mkdir -p .gpu; ln -sfn /tmp/gpucav-mpi .gpu/mpi; }
@@ -102,12 +103,12 @@ J)  # session 7 last: the nuclei after the helper's speed-up (d12e238 and after)
   TAIL=30 step nuclei_prof 40 python3 tools/nuclei_overhead_profile.py --device cuda --n 256 --count 1000000 --steps 3
   ;;
 K)  # next session first: the nuclei sample/deposit of 44533bf / 0477374 on CUDA against the CPU, then J
-  PT="python3 -m pytest -q -m gpu -p no:cacheprovider --tb=short -rf"
+  PT=$PTALL
   TAIL=40 step nuclei_dev 400 python3 tools/nuclei_device_compare.py
   TAIL=8 step gpu_nuclei 90 $PT tests/test_nuclei_coupled.py tests/test_nuclei_conversion.py
   ;;
 L)  # the cleaning_demo device-vs-host exchange test (cut at 200 s in F), MPI on one GPU
-  PT="python3 -m pytest -q -m gpu -p no:cacheprovider --tb=short -rf"
+  PT=$PTALL
   TAIL=10 step par_exchange 330 $PT tests/test_exchange.py
   [[ -d .gpu/mpi ]] || { mkdir -p .gpu; ln -sfn /tmp/gpucav-mpi .gpu/mpi; }
   TAIL=16 step mpi_gpu 120 bash tools/mpi_nuclei_gpu.sh

@@ -52,19 +52,16 @@ class Meter:
                 m.c["numpy_bytes"] += out.nbytes
             return out
 
-        def zeros(*a, **k):
-            out = zeros0(*a, **k)
-            if m.on:
-                m.c["alloc_calls"] += 1
-                m.c["alloc_bytes"] += out.capacity
-            return out
+        def counted_alloc(alloc0):
+            def alloc(*a, **k):
+                out = alloc0(*a, **k)
+                if m.on:
+                    m.c["alloc_calls"] += 1
+                    m.c["alloc_bytes"] += out.capacity
+                return out
+            return alloc
 
-        def empty(*a, **k):
-            out = empty0(*a, **k)
-            if m.on:
-                m.c["alloc_calls"] += 1
-                m.c["alloc_bytes"] += out.capacity
-            return out
+        zeros, empty = counted_alloc(zeros0), counted_alloc(empty0)
 
         def copy(dst, src, *a, **k):
             if m.on:
