@@ -66,6 +66,24 @@ class Events:
             ts.append(self.time_of("checkpoint", self.next_checkpoint))
         return min(ts) if ts else self.t_end
 
+    def resume_after(self, t: float, tol: float) -> list[str]:
+        """Point every counter at its first event later than ``t`` + ``tol`` (a restart at time ``t``: every
+        event up to it belongs to the run that wrote the checkpoint).  With the checkpoint's own schedule the
+        counters do not move; after a change of ``t_end`` (a restart-free field) the events are spaced anew and
+        the ones the new schedule puts before ``t`` are skipped, not fired together at ``t``.  Returns the kinds
+        whose counter moved."""
+        moved = []
+        for kind, attr, first, last in (("sample", "next_sample", 0, self.samples - 1),
+                                        ("vtk", "next_vtk", 0, self.vtk_frames - 1),
+                                        ("checkpoint", "next_checkpoint", 1, self.checkpoints)):
+            k = first
+            while k <= last and self.time_of(kind, k) <= t + tol:
+                k += 1
+            if k != getattr(self, attr):
+                moved.append(kind)
+                setattr(self, attr, k)
+        return moved
+
 
 @dataclass
 class Simulation:
@@ -254,6 +272,10 @@ class Simulation:
         self.handoff_time = float(state.get("sim/handoff_time", math.nan))
         self.events.next_sample, self.events.next_vtk, self.events.next_checkpoint = (
             int(x) for x in state["sim/events"])
+        moved = self.events.resume_after(self.t, 1e-12 * max(self.case.time.t_end, 1e-30))
+        if moved:  # t_end changed on restart: the output schedule is respaced from here on
+            log.info("restart at t = %.6e s with a new t_end: %s counters respaced (no burst of events at the "
+                     "restart time)", self.t, ", ".join(moved))
         self.series = {k[len("series/"):]: list(np.asarray(v).tolist()) for k, v in state.items()
                        if k.startswith("series/")}
         for m in self.modules:

@@ -183,3 +183,23 @@ def test_one_dimensional_wall_run_and_restart_from_an_older_checkpoint(tmp_path,
     assert a == b
     _bad(capsys, ["run", *args, "--out", str(tmp_path / "never"), "--set", "fluid.relaxation_energy=relaxed",
                   "--restart", str(ckpt)], "restart", "fluid.relaxation_energy")
+
+
+def test_restart_with_a_new_t_end_respaces_the_samples_without_a_burst(tmp_path):
+    # t_end may change on restart (a restart-free field).  The samples after the restart follow the new
+    # schedule; the ones it puts before the restart time are skipped.  Before the fix, a shorter t_end fired
+    # every such sample at once at the restart time (23 copies of one time in a 3D jet run's series).
+    args = ["fig02_spherical_bubble", "--device", "cpu", "--set", "output.samples=41",
+            "--set", "output.checkpoints=3"]
+    full, part = tmp_path / "full", tmp_path / "part"
+    assert _run([*args, "--out", str(full)]) == 0
+    t_end = json.loads((full / "case.json").read_text())["case"]["time"]["t_end"]
+    ckpt = full / "checkpoints" / "ckpt_0002.h5"  # at t_end / 2, after sample 20
+    new_end = 0.8 * t_end
+    assert _run([*args, "--out", str(part), "--restart", str(ckpt), "--set", f"time.t_end={new_end!r}"]) == 0
+    with h5py.File(part / "series.h5") as f:
+        t = f["t"][()]
+    assert np.all(np.diff(t) > 0), "a sample time repeats"
+    old = t_end * np.arange(21) / 40  # samples 0..20 of the checkpoint's schedule (up to t_end / 2)
+    new = new_end * np.arange(26, 41) / 40  # the new schedule's samples after t_end / 2 = 25 / 40 of new_end
+    np.testing.assert_allclose(t, np.concatenate([old, new]), rtol=1e-12, atol=0)
