@@ -255,6 +255,7 @@ def jet_plots(module, out_dir, series: dict[str, np.ndarray]) -> list:
         lim = np.percentile(np.abs(img), 99.5) or 1.0
         im = axs[0].pcolormesh(cw / D, t * V0 / D, img, cmap="RdBu_r", vmin=-lim, vmax=lim, shading="nearest")
         fig.colorbar(im, ax=axs[0], label="tau_w [Pa] (+ outward)")
+        fig.subplots_adjust(wspace=0.5)  # room for the colour bar's label between the panels
         axs[0].set_xlabel("r / D" if g.dim == 2 else "x / D"), axs[0].set_ylabel("t V0 / D")
         i2 = int(np.argmin(np.abs(cw - geo["center"][0] - 2.0 * D)))
         axs[1].plot(t * V0 / D, img[:, i2], label="tau_w at r = 2 D [Pa]")
