@@ -24,10 +24,14 @@ wall_stretch=2.2 brings the wall spacing to ~D / 48 by a sinh clustering), domai
 +-8 D (half_width=8).  Statistics (report 'jet', gpucav/fluid/jetstats.py) are time averages over the
 output samples after ``average_after`` D / V0.  fig09_wall_jet and fig10_wall_shear use this run.
 """
+import math
+
 from gpucav.cases import apply_overrides
 from gpucav.config import Case, DriveKind, DrivingPressure, LiquidConfig, OutputConfig, Precision, TimeConfig
 from gpucav.fluid.options import (AxisConfig, Boundary, BoundaryConfig, FluidConfig, Geometry, InitialConfig,
                                   MaterialConfig, NozzleConfig, ProbeConfig, Profile, RegionState, Report)
+from gpucav.materials import TILLOTSON_WATER
+from gpucav.schema import ConfigError
 
 DESCRIPTION = ("Figs. 8-10: D = 0.5 mm, V0 = 100 m/s submerged water jet (Re 5e4) on a wall at 5 D (r-z; 3D with "
                "dim3=True): axial velocity, vorticity, wall-jet profiles, wall pressure and shear maps")
@@ -39,17 +43,59 @@ RHO = 1000.0  # [kg/m^3]
 P_VAPOUR = 2340.0  # [Pa]
 
 
-def jet_numbers(ambient: float) -> dict[str, float]:
-    """D, V0, Re, dP = rho V0^2 / 2, sigma = (P_amb - P_v) / dP."""
+MIN_SOUND_SPEED = 3.0 * V0  # the slowest liquid allowed: jet Mach <= 1/3 (density changes ~ Ma^2 ~ 11 %) [m/s]
+
+
+def jet_numbers(ambient: float, sound_speed: float | None = None) -> dict[str, float]:
+    """D, V0, Re, dP = rho V0^2 / 2, sigma = (P_amb - P_v) / dP, Mach = V0 / c (c: ``sound_speed`` or real
+    Tillotson water's at P_amb)."""
     dp = 0.5 * RHO * V0 * V0
-    return {"D": D, "V0": V0, "Re": RHO * V0 * D / MU, "dP": dp, "sigma": (ambient - P_VAPOUR) / dp}
+    m = water(ambient, sound_speed).resolve()
+    c = math.sqrt(float(m.sound_speed_squared_rp(_rho(m, ambient), ambient)))
+    return {"D": D, "V0": V0, "Re": RHO * V0 * D / MU, "dP": dp, "sigma": (ambient - P_VAPOUR) / dp, "c": c,
+            "Mach": V0 / c}
+
+
+def _rho(m, p: float) -> float:
+    from gpucav.materials import density_from_pressure
+    return density_from_pressure(m, p)
+
+
+def water(ambient: float = 1.0e5, sound_speed: float | None = None) -> MaterialConfig:
+    """The liquid: the paper's Tillotson water, or with ``sound_speed`` [m/s] a slower ("weakly compressible")
+    Tillotson liquid: A, B, C scaled by one factor (the same cold-curve shape, B/A and C/A of water), reference
+    pressure p0 = ``ambient`` and rho0 = 1000 kg/m^3, A chosen so that c^2 = A / rho0 + omega p0 / rho0 is
+    exactly ``sound_speed``^2 at (rho0, P_amb, e0); omega, e0, viscosity unchanged, so the density at P_amb
+    (1000 kg/m^3) and the viscosity are water's.  A Tillotson liquid rather than a stiffened gas: the case's
+    states stay 'quiescent liquid at this pressure' (RegionState without density, e = e0), the pressure floor
+    and the energy coupling are those of water, and only the bulk modulus changes."""
+    if sound_speed is None:
+        return MaterialConfig(name="water", viscosity=MU)
+    c = float(sound_speed)
+    if not (math.isfinite(c) and c >= MIN_SOUND_SPEED):
+        raise ConfigError(f"sound_speed: must be a finite liquid sound speed >= 3 V0 = {MIN_SOUND_SPEED:g} m/s "
+                          f"(jet Mach V0 / c <= 1/3; real water: leave it out, c = 1483 m/s), got {sound_speed!r}")
+    w = TILLOTSON_WATER
+    rho0, omega = w["rho0"], w["omega"]
+    A = rho0 * c * c - omega * ambient
+    k = A / w["A"]
+    return MaterialConfig(name=f"water_c{c:g}", viscosity=MU, omega=omega, A=A, B=k * w["B"], C=k * w["C"],
+                          e0=w["e0"], p0=float(ambient), rho0=rho0)
 
 
 def make_case(standoff: float = 5.0, cells_per_d: int = 12, dim3: bool = False, free: bool = False,
               ambient: float = 1.0e5, half_width: float = 6.0, t_flow: float = 24.0, average_after: float = 12.0,
-              wall_stretch: float = 0.0, precision: str = "float64", **overrides) -> Case:
+              wall_stretch: float = 0.0, precision: str = "float64", sound_speed: float | None = None,
+              **overrides) -> Case:
     """``standoff``, ``half_width`` in D; ``t_flow``, ``average_after`` in D / V0; ``wall_stretch``: sinh
-    clustering of the axial cells towards the wall (2.2: wall spacing ~0.5 of the mean)."""
+    clustering of the axial cells towards the wall (2.2: wall spacing ~0.5 of the mean); ``sound_speed``
+    [m/s]: a slower liquid (same density and viscosity, see water()), e.g. 500 for jet Mach 0.2; left out:
+    real Tillotson water (Mach 0.067)."""
+    if isinstance(sound_speed, str):  # --param sound_speed=500 arrives as text (its default is None)
+        try:
+            sound_speed = float(sound_speed)
+        except ValueError:
+            raise ConfigError(f"sound_speed: expected a number of m/s, got {sound_speed!r}") from None
     n_d = int(cells_per_d)
     # wall_stretch beta > 0: sinh clustering towards the wall (spacing there ~ beta / sinh(beta) of the mean)
     dz_axis = AxisConfig(0.0, standoff * D, int(round(standoff * n_d)), stretch=wall_stretch,
@@ -57,7 +103,7 @@ def make_case(standoff: float = 5.0, cells_per_d: int = 12, dim3: bool = False, 
     theta = max(D / 8.0, 3.0 * D / n_d)  # D / theta = 8 at 24 cells per D, >= 3 cells
     nozzle = NozzleConfig(theta=theta, longitudinal=0.02, azimuthal=0.02 if dim3 else 0.0, modes=4, strouhal=0.4,
                           seed=0, ramp=2.0 * D / V0)
-    water = MaterialConfig(name="water", viscosity=MU)
+    liquid = water(ambient, sound_speed)
     top = Boundary.FAR_FIELD if free else Boundary.NO_SLIP_WALL
     common = dict(inflow_state=RegionState(0, ambient), inflow_speed=V0, inflow_radius=0.5 * D,
                   inflow_profile=Profile.TANH, nozzle=nozzle, no_slip_second_order=True)
@@ -76,7 +122,7 @@ def make_case(standoff: float = 5.0, cells_per_d: int = 12, dim3: bool = False, 
                            far_field_origin=(0.0, standoff * D), **common)
         geometry, wall = Geometry.AXISYMMETRIC, "y_hi"
         probes = tuple((r * D, standoff * D) for r in (0.0, 1.0, 2.0, 3.0, 4.0))
-    fluid = FluidConfig(geometry=geometry, axes=axes, materials=(water,), viscous=True, low_mach=True,
+    fluid = FluidConfig(geometry=geometry, axes=axes, materials=(liquid,), viscous=True, low_mach=True,
                         boundaries=b, initial=InitialConfig(background=RegionState(0, ambient)),
                         probes=ProbeConfig(points=probes, wall_side=None if free else wall, wall_shear=not free,
                                            average_after=average_after * D / V0),
@@ -84,6 +130,7 @@ def make_case(standoff: float = 5.0, cells_per_d: int = 12, dim3: bool = False, 
     t_end = t_flow * D / V0
     case = Case(name="fig08_submerged_jet", description=DESCRIPTION, precision=Precision(precision),
                 time=TimeConfig(t_end=t_end, cfl=0.3 if dim3 else 0.4), output=OutputConfig(samples=240, checkpoints=2, vtk_frames=4),
-                liquid=LiquidConfig(density=RHO, viscosity=MU, vapor_pressure=P_VAPOUR),
+                liquid=LiquidConfig(density=RHO, viscosity=MU, vapor_pressure=P_VAPOUR,
+                                    **({} if sound_speed is None else {"sound_speed": float(sound_speed)})),
                 driving=DrivingPressure(kind=DriveKind.CONSTANT, p0=ambient), fluid=fluid)
     return apply_overrides(case, overrides)
