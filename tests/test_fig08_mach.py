@@ -7,6 +7,7 @@ import pytest
 
 from gpucav.cases import load_module
 from gpucav.cli import main
+from gpucav.fluid.jetstats import _liquid_sound_speed
 from gpucav.fluid.options import MaterialConfig
 from gpucav.materials import TILLOTSON_WATER, density_from_pressure
 
@@ -31,6 +32,8 @@ def test_sound_speed_is_the_requested_one(c, ambient):
     assert mc.C / mc.A == pytest.approx(w["C"] / w["A"], rel=1e-12)
     assert (mc.omega, mc.e0) == (w["omega"], w["e0"])
     assert JET.jet_numbers(ambient, c)["Mach"] == pytest.approx(JET.V0 / c, rel=1e-12)
+    # the summary's jet_mach (gpucav/fluid/jetstats.py) reads the same sound speed
+    assert _liquid_sound_speed(case, case.driving.p0) == pytest.approx(c, rel=1e-12)
     assert case.checked() is not None
 
 

@@ -22,6 +22,7 @@ import math
 import numpy as np
 
 from ..io.plots import figure, save_figure
+from ..materials import density_from_pressure
 from .options import SIDES, Boundary
 
 __all__ = ["jet_report", "jet_geometry", "mean_velocity"]
@@ -99,6 +100,14 @@ def _fit_power(x, y):
     return float(np.polyfit(np.log(x[ok]), np.log(y[ok]), 1)[0])
 
 
+def _liquid_sound_speed(case, p: float) -> float:
+    """The jet liquid's sound speed (the inflow state's material) at rest at pressure ``p`` [m/s]."""
+    st = case.fluid.boundaries.inflow_state
+    m = case.fluid.materials[st.material].resolve()
+    rho = density_from_pressure(m, p)
+    return math.sqrt(max(float(m.sound_speed_squared_rp(rho, p)), 0.0))
+
+
 def jet_report(module) -> dict[str, tuple[float, str]]:
     geo = jet_geometry(module)
     D, V0 = geo["D"], geo["V0"]
@@ -110,6 +119,7 @@ def jet_report(module) -> dict[str, tuple[float, str]]:
     out["jet_V0"] = (V0, "m/s")
     out["jet_Re"] = (rho * V0 * D / max(case.fluid.materials[0].viscosity, 1e-30), "1")
     out["jet_sigma"] = ((p_amb - case.liquid.vapor_pressure) / (0.5 * rho * V0 * V0), "1")
+    out["jet_mach"] = (V0 / _liquid_sound_speed(case, p_amb), "1")
     out["jet_theta_over_D"] = (case.fluid.boundaries.nozzle.theta / D, "1")
     out["jet_mean_samples"] = (float(module.mean_count), "1")
     u = mean_velocity(module)
