@@ -2,8 +2,9 @@
 VTK (+ .pvd per stream), PNG plots and HDF5 checkpoints; restart from one."""
 from __future__ import annotations
 
-import logging
 import importlib.util
+import json
+import logging
 import math
 import subprocess
 import time
@@ -65,6 +66,18 @@ def _flat(d: dict, prefix: str = "") -> dict:
     return out
 
 
+def _earlier_segments(path: Path) -> list[dict]:
+    """The run records already in ``path`` (the case.json a restart into the same folder replaces): its
+    ``segments`` and its ``run`` (with ``t_end_case``, the t_end that segment asked for; ``t_stop`` /
+    ``step_stop`` where it ended); [] when there is none or it does not parse."""
+    try:
+        old = json.loads(path.read_text())
+        run = dict(old["run"], t_end_case=old["case"]["time"]["t_end"])
+    except (OSError, ValueError, KeyError, TypeError):
+        return []
+    return [*old.get("segments", []), run]
+
+
 def check_restart_compatible(case: Case, saved: dict) -> None:
     """ConfigError unless ``case`` equals the checkpoint's ``saved`` case outside _RESTART_FREE.  A field added
     after the checkpoint was written counts as holding its default there (the saved case is rebuilt through
@@ -115,10 +128,20 @@ def run_case(case: Case, out_dir: str | Path, device, *, restart: str | Path | N
             "versions": _versions(), "started": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime())}
     if restart is not None:
         meta["restarted_from"] = str(restart)
+        meta["t_start"], meta["step_start"] = sim.t, sim.step_count
     if comm is not None:
         meta["mpi_ranks"] = comm.Get_size()
     if root:
-        atomic.write_json(out / "case.json", {"case": case.to_dict(), "run": meta})
+        record = {"case": case.to_dict(), "run": meta}
+        earlier = _earlier_segments(out / "case.json") if restart is not None else []
+        if earlier:  # a chained run into the same folder: keep every segment's device, commit and t_end
+            record["segments"] = earlier
+        atomic.write_json(out / "case.json", record)
+
+    def stamp_stop(how: str) -> None:  # where this segment ended, for a later restart's segments list
+        if root:
+            meta.update(stopped=how, t_stop=sim.t, step_stop=sim.step_count)
+            atomic.write_json(out / "case.json", record)
 
     pvd = PvdWriter(out)
     if restart is not None:
@@ -147,9 +170,11 @@ def run_case(case: Case, out_dir: str | Path, device, *, restart: str | Path | N
         sim.advance()
     except BlowUp as e:
         e.checkpoint = str(checkpoint(out / "checkpoints" / "blowup.h5"))
+        stamp_stop("blowup")
         raise
     except WallLimit as e:
         e.checkpoint = str(checkpoint(out / "checkpoints" / "wall_limit.h5"))
+        stamp_stop("wall_limit")
         raise
     except Exception as e:
         if comm is not None and not isinstance(e, ConfigError):
@@ -162,6 +187,7 @@ def run_case(case: Case, out_dir: str | Path, device, *, restart: str | Path | N
         if bar is not None:
             bar.close()
     checkpoint(out / "checkpoints" / "final.h5")
+    stamp_stop("finished")
     series = sim.series_arrays()
     summary = {k: {"value": _num(v), "unit": u} for k, (v, u) in sim.summary().items()}  # collective under MPI
     for m in sim.modules:  # collective gathers the plots below need, so that only rank 0 has to draw

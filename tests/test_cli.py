@@ -140,6 +140,12 @@ def test_wall_limit_checkpoints_and_restart_finishes_the_same_run(tmp_path, caps
     assert _run([*args, "--out", str(part), "--restart", str(ckpt)]) == 0
     a, b = (json.loads((d / "summary.json").read_text()) for d in (full, part))
     assert a == b
+    # case.json of the chained run keeps the first segment (where it stopped) beside the last one's record
+    meta = json.loads((part / "case.json").read_text())
+    (seg,) = meta["segments"]
+    assert seg["stopped"] == "wall_limit" and seg["step_stop"] == 3 and "restarted_from" not in seg
+    assert meta["run"]["step_start"] == 3 and meta["run"]["stopped"] == "finished"
+    assert meta["run"]["step_stop"] == a["steps"]["value"] and meta["run"]["t_start"] == seg["t_stop"]
     with h5py.File(full / "series.h5") as fa, h5py.File(part / "series.h5") as fb:
         np.testing.assert_array_equal(fa["R"][()], fb["R"][()])
     _bad(capsys, ["run", *args, "--out", str(tmp_path / "never"), "--wall-limit", "-1"], "--wall-limit")
