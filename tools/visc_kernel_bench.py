@@ -1,14 +1,24 @@
-"""Viscous right-hand side of one RK stage, old kernel (b1e3326: one launch per axis, every face recomputing
-both cells' tangential gradients) against the new pair (viscous_cell_gradients + one add_viscous_divergence
-over all axes), on the same card in the same call, on a case's real grid and initial primitives (plus a random velocity).
+"""Viscous right-hand side of one RK stage on the same card in the same call, every kernel version on a case's
+real grid and initial primitives (plus a random velocity):
+
+* ``legacy``: tools/visc_legacy_kernel.py (b1e3326): one launch per axis, every face recomputing both cells'
+  tangential gradients;
+* ``stored``: tools/visc_stored_kernel.py (c479577: 42c4ac0's stored cell gradients + one divergence launch,
+  4D arrays; 7.34 ms a stage on an H100 against legacy's 9.34);
+* ``new``: the solver's kernels (kernels/fluid/viscous.py: flat arrays, selects for the side rules, only the
+  stress's own entries; 2026-12-25, visc-fast);
+* ``new_rNN``: the same with add_viscous_divergence built with at most NN registers a thread (``--max-registers``;
+  default 64: 4 blocks of 256 per SM instead of 3 at its natural 78, for 24 bytes of spill on sm_90).
 
     python tools/visc_kernel_bench.py CASE [--param name=value ...] [--set a.b=value ...] [--reps 20]
-                                      [--device cuda]
+                                      [--device cuda] [--max-registers 64 ...] [--only legacy,stored,new]
 
-Prints the time per evaluation of each (CUDA: events around ``--reps`` evaluations after 3 warm ones; CPU: the
-wall clock) and how the two right-hand sides compare: on the CPU they must be equal bit for bit (exit 1
-otherwise); on CUDA the compiler may contract multiply-adds differently in the restructured code, so the
-largest relative difference is printed and only a gross one (> 1e-3 of the largest |rhs|) fails.
+Prints per version the time of one evaluation (gradients + divergence) and of each kernel alone (CUDA: events
+around ``--reps`` launches after 3 warm ones, the right-hand side not zeroed in between; CPU: the wall clock),
+the ratios legacy / this and stored / this (the speed-ups), and how each right-hand side compares with legacy's: on the CPU they
+must be equal bit for bit (exit 1 otherwise); on CUDA the compiler may contract multiply-adds differently in the
+restructured code, so the largest difference is printed and only a gross one (> 1e-3 of the largest |rhs|)
+fails.  The timings are printed twice (all versions, then all again) to show the run-to-run spread.
 """
 from __future__ import annotations
 
@@ -29,13 +39,18 @@ def main(argv=None) -> int:
     ap = case_arguments(argparse.ArgumentParser(description=__doc__.splitlines()[0]))
     ap.add_argument("--reps", type=int, default=20)
     ap.add_argument("--device", default="cuda")
+    ap.add_argument("--max-registers", type=int, action="append", default=None,
+                    help="register caps of extra 'new' variants (default 64; 0: none)")
+    ap.add_argument("--only", default="", help="comma-separated versions to run (default all)")
     a = ap.parse_args(argv)
+    caps = [r for r in (a.max_registers if a.max_registers is not None else [64]) if r > 0]
 
     import warp as wp
 
     import visc_legacy_kernel
+    import visc_stored_kernel
     from gpucav.fluid.solver import FluidSolver
-    from gpucav.kernels.fluid import kernels_for
+    from gpucav.kernels.fluid import kernels_for, viscous
 
     sim = quiet_simulation(a, a.device)
     sv = next(getattr(m, "solver") for m in sim.modules if isinstance(getattr(m, "solver", None), FluidSolver))
@@ -50,31 +65,64 @@ def main(argv=None) -> int:
     rng = np.random.default_rng(7)
     w[2 * sv.nmat:2 * sv.nmat + sv.dim] += rng.uniform(-1.0, 1.0, w[2 * sv.nmat:2 * sv.nmat + sv.dim].shape)
     sv.w.assign(w.astype(sv.np_real))
-    old = SimpleNamespace(real=real, N=sv.nmat, D=sv.dim, vec3r=kernels_for(real).vec3r,
-                          module=f"gpucav_visc_legacy_{real.__name__}_n{sv.nmat}_d{sv.dim}")
-    visc_legacy_kernel.build(real, old)
-    rhs_old = wp.zeros_like(sv.rhs)
-    rhs_new = sv.rhs
     cells = (tuple(g.cells) + (1, 1, 1))[:3]
+    tag = f"{real.__name__}_n{sv.nmat}_d{sv.dim}"
 
-    def run_old():
-        rhs_old.zero_()
+    def namespace(module, name, **kw):
+        ns = SimpleNamespace(real=real, N=sv.nmat, D=sv.dim, vec3r=kernels_for(real).vec3r,
+                             module=f"gpucav_visc_bench_{name}_{tag}")
+        module.build(real, ns, **kw)
+        return ns
+
+    versions = {}  # name: (rhs array, {kernel: launch function})
+    legacy = namespace(visc_legacy_kernel, "legacy")
+    rhs_legacy = wp.zeros_like(sv.rhs)
+
+    def legacy_div():
         for ax in range(sv.dim):
-            wp.launch(old.add_viscous_divergence, dim=g.interior_shape, device=sv.device,
+            wp.launch(legacy.add_viscous_divergence, dim=g.interior_shape, device=sv.device,
                       inputs=[sv.w, sv.visc, ax, sv.axisymmetric, g.cells[ax], *sv.faces, *g.halos],
-                      outputs=[rhs_old])
+                      outputs=[rhs_legacy])
 
-    def run_new():
-        rhs_new.zero_()
-        wp.launch(sv.kv.viscous_cell_gradients, dim=g.interior_shape, device=sv.device,
-                  inputs=[sv.w, *sv.faces, *g.halos], outputs=[sv.visc_grad])
-        wp.launch(sv.kv.add_viscous_divergence, dim=g.interior_shape, device=sv.device,
-                  inputs=[sv.w, sv.visc, sv.visc_grad, sv.axisymmetric, *cells, sv.open_sides, sv.wrap_sides, *sv.faces, *g.halos],
-                  outputs=[rhs_new])
+    versions["legacy"] = (rhs_legacy, {"divergence (one launch per axis)": legacy_div})
+    stored = namespace(visc_stored_kernel, "stored")
+    rhs_stored, grad_stored = wp.zeros_like(sv.rhs), wp.zeros_like(sv.visc_grad)
+
+    def stored_grad():
+        wp.launch(stored.viscous_cell_gradients, dim=g.interior_shape, device=sv.device,
+                  inputs=[sv.w, *sv.faces, *g.halos], outputs=[grad_stored])
+
+    def stored_div():
+        wp.launch(stored.add_viscous_divergence, dim=g.interior_shape, device=sv.device,
+                  inputs=[sv.w, sv.visc, grad_stored, sv.axisymmetric, *cells, sv.open_sides, sv.wrap_sides,
+                          *sv.faces, *g.halos], outputs=[rhs_stored])
+
+    versions["stored"] = (rhs_stored, {"viscous_cell_gradients": stored_grad, "add_viscous_divergence": stored_div})
+    sy, sz, plane, w_flat, grad_flat, _ = sv._visc_flat()
+    geo = (*sv.faces, *g.halos)
+    for name, kv in [("new", sv.kv)] + [(f"new_r{r}", namespace(viscous, f"r{r}", max_registers=r)) for r in caps]:
+        rhs = wp.zeros_like(sv.rhs)
+        rhs_flat = rhs.flatten()
+
+        def new_grad(kv=kv):
+            wp.launch(kv.viscous_cell_gradients, dim=g.interior_shape, device=sv.device,
+                      inputs=[w_flat, *geo, sy, sz, plane], outputs=[grad_flat])
+
+        def new_div(kv=kv, rhs_flat=rhs_flat):
+            wp.launch(kv.add_viscous_divergence, dim=g.interior_shape, device=sv.device,
+                      inputs=[w_flat, sv.visc, grad_flat, sv.axisymmetric, *cells, sv.open_sides, sv.wrap_sides,
+                              *geo, sy, sz, plane], outputs=[rhs_flat])
+
+        versions[name] = (rhs, {"viscous_cell_gradients": new_grad, "add_viscous_divergence": new_div})
+    if a.only:
+        keep = {"legacy", *a.only.split(",")}  # legacy: the reference of the comparison
+        versions = {k: v for k, v in versions.items() if k in keep}
+    if sv.open_sides:
+        print("note: MPI-internal sides; the 'new' timing leaves out viscous_halo_gradients")
 
     cuda = wp.get_device(sv.device).is_cuda
-    times = {}
-    for name, fn in (("old", run_old), ("new", run_new), ("old again", run_old), ("new again", run_new)):
+
+    def timed(fn) -> float:
         for _ in range(3):
             fn()
         wp.synchronize()
@@ -85,30 +133,58 @@ def main(argv=None) -> int:
                 fn()
             wp.record_event(e1)
             wp.synchronize()
-            times[name] = wp.get_event_elapsed_time(e0, e1) / a.reps
-        else:
-            t0 = time.perf_counter()
-            for _ in range(a.reps):
+            return wp.get_event_elapsed_time(e0, e1) / a.reps
+        t0 = time.perf_counter()
+        for _ in range(a.reps):
+            fn()
+        wp.synchronize()
+        return 1e3 * (time.perf_counter() - t0) / a.reps
+
+    def evaluation(kernels):
+        def run():
+            for fn in kernels.values():
                 fn()
-            wp.synchronize()
-            times[name] = 1e3 * (time.perf_counter() - t0) / a.reps
-    run_old()
-    run_new()
-    x, y = rhs_old.numpy(), rhs_new.numpy()
-    scale = float(np.abs(x).max())
-    diff = float(np.abs(x - y).max())
-    same = bool(np.array_equal(x, y))
-    extra_mb = sv.visc_grad.capacity / 1e6
+        return run
+
+    rounds = []
+    for _ in range(2):
+        t = {}
+        for name, (_, kernels) in versions.items():
+            t[name] = {"total": timed(evaluation(kernels))}
+            if len(kernels) > 1:
+                for kname, fn in kernels.items():
+                    t[name][kname] = timed(fn)
+        rounds.append(t)
+
+    # the comparison: one evaluation each from a zero right-hand side
+    results = {}
+    for name, (rhs, kernels) in versions.items():
+        rhs.zero_()
+        evaluation(kernels)()
+        results[name] = rhs.numpy()
+    ref = results["legacy"]
+    scale = float(np.abs(ref).max())
     print(f"{a.case} on {wp.get_device(sv.device).name}: {g.cell_count} cells, {sv.nmat} material(s), {sv.dim}D, "
-          f"{real.__name__}; one viscous rhs evaluation (ms), {a.reps} reps:")
-    for name, ms in times.items():
-        print(f"  {name:10s} {ms:9.3f} ms")
-    print(f"  speed-up {0.5 * (times['old'] + times['old again']) / (0.5 * (times['new'] + times['new again'])):.2f}x;"
-          f" scratch {extra_mb:.1f} MB ({sv.kv.GRADIENT_VALUES} values per padded cell)")
-    print(f"  rhs: bitwise equal {same}, max |old - new| {diff:.3e} of max |rhs| {scale:.3e}")
-    if not cuda and not same:
-        return 1
-    return 0 if diff <= 1e-3 * scale else 1
+          f"{real.__name__}; one viscous rhs evaluation, {a.reps} reps, ms (two rounds):")
+    ok = True
+    for name in versions:
+        tot = [r[name]["total"] for r in rounds]
+        mean = 0.5 * sum(tot)
+        ratios = ""
+        for base in ("legacy", "stored"):
+            if base in versions and base != name:
+                ratios += f"  {base} / this {0.5 * sum(r[base]['total'] for r in rounds) / mean:5.2f}"
+        print(f"  {name:10s} {tot[0]:8.3f} {tot[1]:8.3f}{ratios}")
+        for kname in rounds[0][name]:
+            if kname != "total":
+                print(f"      {kname:26s} {rounds[0][name][kname]:8.3f} {rounds[1][name][kname]:8.3f}")
+        if name != "legacy":
+            same = bool(np.array_equal(ref, results[name]))
+            diff = float(np.abs(ref - results[name]).max())
+            print(f"      rhs vs legacy: bitwise equal {same}, max |diff| {diff:.3e} of max |rhs| {scale:.3e}")
+            ok = ok and (same if not cuda else diff <= 1e-3 * scale)
+    print(f"  scratch {sv.visc_grad.capacity / 1e6:.1f} MB ({sv.kv.GRADIENT_VALUES} values per padded cell)")
+    return 0 if ok else 1
 
 
 def sv_state(sim, sv):

@@ -185,6 +185,21 @@ class FluidSolver:
                                        device=self.device)
         return self._visc_grad
 
+    def _visc_flat(self):
+        """The viscous kernels' arguments after the faces and halos (kernels/fluid/viscous.py reads flat arrays
+        at v * plane + k sz + j sy + i, int32): sy, sz, plane, and flat views of w, visc_grad and rhs, kept
+        while the arrays stay."""
+        key = (self.w.ptr, self.visc_grad.ptr, self.rhs.ptr)
+        if getattr(self, "_visc_flat_key", None) != key:
+            ex = self.grid.extent
+            sy, sz = ex[0], ex[0] * ex[1]
+            plane = sz * ex[2]
+            if max(self.nprim, self.nvar, self.kv.GRADIENT_VALUES) * plane >= 2 ** 31:
+                raise ValueError(f"viscous kernels index flat arrays with int32: {plane} padded cells are too many")
+            self._visc_flat_args = (sy, sz, plane, self.w.flatten(), self.visc_grad.flatten(), self.rhs.flatten())
+            self._visc_flat_key = key
+        return self._visc_flat_args
+
     @property
     def path(self) -> str:
         """The stage path steps take now (one of PATHS)."""
@@ -277,19 +292,38 @@ class FluidSolver:
         g, k, dev = self.grid, self.k, self.device
         self.rhs.zero_()
         if self.viscous:
-            # the cells' tangential velocity gradients once, then every axis's stress divergence
-            # in one launch from them (until 2026-12-25 one launch per axis recomputed both cells' gradients on
-            # each face: the same operations in the same order, bitwise the same result on the CPU)
-            wp.launch(self.kv.viscous_cell_gradients, dim=g.interior_shape, device=dev,
-                      inputs=[self.w, *self.faces, *g.halos], outputs=[self.visc_grad])
-            cells = (tuple(g.cells) + (1, 1, 1))[:3]
-            wp.launch(self.kv.add_viscous_divergence, dim=g.interior_shape, device=dev,
-                      inputs=[self.w, self.visc, self.visc_grad, self.axisymmetric, *cells, self.open_sides, self.wrap_sides,
-                              *self.faces, *g.halos],
-                      outputs=[self.rhs])
+            # the cells' velocity gradients once (and the ghosts' behind MPI-internal sides), then every axis's
+            # stress divergence in one launch from them (until 2026-12-25 one launch per axis recomputed both
+            # cells' gradients on each face: the same operations in the same order, bitwise the same on the CPU)
+            self.viscous_rhs(self.rhs)
         if self.source is not None:
             self.source(self, q, self.w, t, self.rhs)
         return True
+
+    def viscous_rhs(self, rhs, kv=None) -> None:
+        """rhs += the viscous stress divergence of the primitives in self.w (ghosts filled); ``kv``: another
+        build of kernels/fluid/viscous.py with the same arguments (tools/visc_kernel_bench.py's variants)."""
+        kv = self.kv if kv is None else kv
+        g, dev = self.grid, self.device
+        sy, sz, plane, w, grad, flat_rhs = self._visc_flat()
+        if rhs is not self.rhs:
+            flat_rhs = rhs.flatten()
+        geo = (*self.faces, *g.halos)
+        wp.launch(kv.viscous_cell_gradients, dim=g.interior_shape, device=dev,
+                  inputs=[w, *geo, sy, sz, plane], outputs=[grad])
+        for a in range(g.dim):
+            for side in (0, 1):
+                if (self.open_sides >> (2 * a + side)) & 1 and not (self.wrap_sides >> (2 * a + side)) & 1:
+                    ghost = g.halos[a] - 1 if side == 0 else g.halos[a] + g.cells[a]
+                    shape = list(g.interior_shape)
+                    shape[2 - a] = 1
+                    wp.launch(kv.viscous_halo_gradients, dim=tuple(shape), device=dev,
+                              inputs=[w, *self.faces, a, ghost, *g.halos, sy, sz, plane], outputs=[grad])
+        cells = (tuple(g.cells) + (1, 1, 1))[:3]
+        wp.launch(kv.add_viscous_divergence, dim=g.interior_shape, device=dev,
+                  inputs=[w, self.visc, grad, self.axisymmetric, *cells, self.open_sides, self.wrap_sides, *geo,
+                          sy, sz, plane],
+                  outputs=[flat_rhs])
 
     def face_fluxes(self) -> list:
         """self.fluxes[axis] = face fluxes and face velocities of the primitives in self.w (ghosts filled)."""

@@ -12,36 +12,54 @@ tau_tt = 2 mu u_r / r - 2/3 mu div u (div u = du_r/dr + u_r/r + du_z/dz).  Each 
 identically from both sides, so momentum and energy stay conservative.
 
 Built per (float type, material count N, dimension D) with N and D compile-time constants
-(``viscous_kernels_for`` in __init__.py): the loops over materials and components unroll, so the 3 x 3
-gradient and the stress vector stay in registers.  With N and D as run-time loop bounds the gradient was
-indexed at run time and lived in local memory: 8.2 ms per launch on a 17.7M-cell 3D jet on an H200, 11x the
-face-flux kernel (2026-12-25).  The arithmetic and its order are unchanged.
+(``viscous_kernels_for`` in __init__.py): the loops over materials, components and axes unroll.
 
-Two launches per RK stage (since 2026-12-25): ``viscous_cell_gradients`` stores the central differences
-du_c/dx_b of every interior cell (D^2 values, FluidSolver.visc_grad), then one ``add_viscous_divergence``
-adds the stresses of every axis from them, in the order of the former one launch per axis (x faces, the hoop
-term, y, z), accumulated in registers.  Before, every face recomputed both neighbours' tangential differences
-(2 (D - 1) times per cell and axis) and each axis read and wrote the right-hand side.  Every result comes from
-the same floating-point operations in the same order: CPU results are bitwise the same
-(tests/test_fluid_viscous_gradients.py against the former kernel, tools/visc_legacy_kernel.py).
+Two launches per RK stage: ``viscous_cell_gradients`` stores the central differences du_c/dx_b of every
+interior cell (D^2 values, FluidSolver.visc_grad), then one ``add_viscous_divergence`` adds the stresses of every
+axis from them, in the order of the former one launch per axis (x faces, the hoop term, y, z), accumulated in
+registers (since 42c4ac0).  On an MPI-internal block side ``viscous_halo_gradients`` also stores the ghost
+layer's tangential differences from the halo values.
+
+GPU shape (2026-12-25, visc-fast; the c479577 kernels are frozen in tools/visc_stored_kernel.py).  That
+add_viscous_divergence took 7.8 ms a launch on an H100 (17.7M cells, float32), 10x the face-flux kernel of one
+axis.  Its sm_90 cubin (built through Warp's NVRTC on a CPU machine) had no local memory but 192 registers a
+thread (1 block of 256 per SM) and 222 global loads: every 4D access ``w[v, k, j, i]`` is four negative-index
+wraps and four 64-bit stride products in Warp, the MPI-halo branch inlined a second tangential difference, and
+all 6 tangential entries of a face were formed where 4 are used.  Now:
+
+* the arrays are passed flat (1D views, FluidSolver._visc_flat) and each value is read at
+  ``v * plane + cell + offset`` (cell = k sz + j sy + i; int32, FluidSolver checks the size), one wrap and one
+  product per read;
+* the cell's own viscosity, velocity and 9 gradients are read once; per face only the other cell's values
+  (its mu, its velocity and the 2 (D - 1) tangential gradients the stress uses);
+* the side rules are selects, not branches: a physical side takes the cell's own gradient, a periodic side the
+  image's (an index shift), an MPI side the ghost's, which ``viscous_halo_gradients`` stored before;
+* the axis, the face side and the component are compile-time constants (``wp.static``) everywhere.
+
+Every stored or accumulated value still comes from the same floating-point operations in the same order, so
+CPU results are bitwise the same as the former kernels (tests/test_fluid_viscous_gradients.py against
+tools/visc_legacy_kernel.py and tools/visc_stored_kernel.py).
 """
 import warp as wp
 
 
-def build(real, ns) -> None:
+def build(real, ns, max_registers=None) -> None:
+    """The viscous kernels into ``ns``; ``max_registers`` (CUDA __maxnreg__ of add_viscous_divergence) only for
+    tools/visc_kernel_bench.py's variants."""
     NM, DIM = ns.N, ns.D  # compile-time material count and dimension
-    Arr = wp.array4d(dtype=real)
     Vec = wp.array(dtype=real)
     vec3r = ns.vec3r
-    mat33r = wp.types.matrix(shape=(3, 3), dtype=real)
     vec4r = wp.types.vector(length=4, dtype=real)
+    vecgr = wp.types.vector(length=DIM * DIM, dtype=real)  # a cell's gradients, row c D + b = du_c/dx_b
     DIM1 = DIM + 1  # momentum components and energy
+    UROW = 2 * NM  # first velocity row of w
+    options = {} if max_registers is None else {"cuda_max_registers": int(max_registers)}
 
     @wp.func
-    def cell_mu(w: Arr, visc: Vec, k: int, j: int, i: int):
+    def cell_mu(w: Vec, visc: Vec, cell: int, plane: int):
         mu = real(0.0)
         for m in range(NM):
-            mu = mu + w[m, k, j, i] * visc[m]
+            mu = mu + w[m * plane + cell] * visc[m]
         return mu
 
     @wp.func
@@ -49,26 +67,69 @@ def build(real, ns) -> None:
         return real(0.5) * (f[c] + f[c + 1])
 
     @wp.func
-    def tangential_gradient(w: Arr, v: int, k: int, j: int, i: int, b: int, xf: Vec, yf: Vec, zf: Vec):
-        """Central difference of variable v along axis b at cell (k, j, i)."""
-        if b == 0:
-            return (w[v, k, j, i + 1] - w[v, k, j, i - 1]) / (center(xf, i + 1) - center(xf, i - 1))
-        if b == 1:
-            return (w[v, k, j + 1, i] - w[v, k, j - 1, i]) / (center(yf, j + 1) - center(yf, j - 1))
-        return (w[v, k + 1, j, i] - w[v, k - 1, j, i]) / (center(zf, k + 1) - center(zf, k - 1))
+    def difference_span(f: Vec, c: int):
+        """x_{c+1} - x_{c-1} between cell centres: the central difference's denominator."""
+        return center(f, c + 1) - center(f, c - 1)
+
+    @wp.func
+    def central_difference(w: Vec, row: int, s: int, span: real):
+        """(w[cell + s] - w[cell - s]) / span, row = v plane + cell (the former tangential_gradient)."""
+        return (w[row + s] - w[row - s]) / span
 
     @wp.kernel(module=ns.module, enable_backward=False)
-    def viscous_cell_gradients(w: Arr, xf: Vec, yf: Vec, zf: Vec, hx: int, hy: int, hz: int, g: Arr):
-        """g[c D + b] = du_c/dx_b by the central difference of ``tangential_gradient`` (c, b < D) of every
-        interior cell (the ghost layers of g are never written nor read: a boundary face takes the interior
-        neighbour's tangential gradient only)."""
+    def viscous_cell_gradients(w: Vec, xf: Vec, yf: Vec, zf: Vec, hx: int, hy: int, hz: int, sy: int, sz: int,
+                               plane: int, g: Vec):
+        """g[(c D + b) plane + cell] = du_c/dx_b by the central difference (c, b < D) of every interior cell
+        (flat arrays; the ghost layers of g are written only by viscous_halo_gradients)."""
         kk, jj, ii = wp.tid()
         i = ii + hx
         j = jj + hy
         k = kk + hz
+        cell = k * sz + j * sy + i
+        stride = wp.vec3i(1, sy, sz)
+        span = vec3r()
+        span[0] = difference_span(xf, i)
+        if wp.static(DIM > 1):
+            span[1] = difference_span(yf, j)
+        if wp.static(DIM > 2):
+            span[2] = difference_span(zf, k)
+        out = vecgr()
         for c in range(DIM):
             for b in range(DIM):
-                g[c * DIM + b, k, j, i] = tangential_gradient(w, 2 * NM + c, k, j, i, b, xf, yf, zf)
+                out[c * DIM + b] = central_difference(w, (UROW + c) * plane + cell, stride[b], span[b])
+        for r in range(DIM * DIM):
+            g[r * plane + cell] = out[r]
+
+    @wp.kernel(module=ns.module, enable_backward=False)
+    def viscous_halo_gradients(w: Vec, xf: Vec, yf: Vec, zf: Vec, axis: int, ghost: int, hx: int, hy: int, hz: int,
+                               sy: int, sz: int, plane: int, g: Vec):
+        """The tangential rows (b != axis) of g on the ghost layer ``ghost`` (index along ``axis``) behind an
+        MPI-internal block side, from the halo values: the far block's cells, whose gradients the face stress
+        averages there as in the interior.  Launched over the side (the axis' extent 1)."""
+        kk, jj, ii = wp.tid()
+        i = ii + hx
+        j = jj + hy
+        k = kk + hz
+        if axis == 0:
+            i = ghost
+        elif axis == 1:
+            j = ghost
+        else:
+            k = ghost
+        cell = k * sz + j * sy + i
+        stride = wp.vec3i(1, sy, sz)
+        span = vec3r()
+        span[0] = difference_span(xf, i)
+        if wp.static(DIM > 1):
+            span[1] = difference_span(yf, j)
+        if wp.static(DIM > 2):
+            span[2] = difference_span(zf, k)
+        for c in range(DIM):
+            for b in range(DIM):
+                row = c * DIM + b  # (named before the branch: see add_viscous_divergence)
+                vrow = (UROW + c) * plane + cell
+                if b != axis:
+                    g[row * plane + cell] = central_difference(w, vrow, stride[b], span[b])
 
     @wp.func
     def side_kind(open_sides: int, wrap_sides: int, bit: int):
@@ -81,169 +142,198 @@ def build(real, ns) -> None:
             kind = 2
         return kind
 
-    @wp.func
-    def face_stress(w: Arr, visc: Vec, g: Arr, axis: int, axisym: int, k: int, j: int, i: int,
-                    dk: int, dj: int, di: int, lo_kind: int, hi_kind: int, wrap: int, xf: Vec, yf: Vec, zf: Vec):
-        """(tau_a0, tau_a1, tau_a2) and (tau u)_a on the face between cell (k,j,i) - e_a and (k,j,i), with the
-        cells' tangential gradients from ``viscous_cell_gradients`` (g; the viscosity of a ghost neighbour is
-        needed too, so it is computed here).  ``lo_kind`` / ``hi_kind``: what the left / right cell is when it is
-        a ghost (``side_kind``; 0 on an interior face): 1 behind a physical side (the interior cell's gradient
-        only), 2 an MPI halo copy (its gradient from the halo values), 3 this block's periodic image ``wrap``
-        cells along the axis (its stored gradient: the corner ghosts of a periodic side next to a wall are not
-        periodic images)."""
-        kl = k - dk
-        jl = j - dj
-        il = i - di
-        mu = real(0.5) * (cell_mu(w, visc, kl, jl, il) + cell_mu(w, visc, k, j, i))
-        dx = real(0.0)
-        if axis == 0:
-            dx = center(xf, i) - center(xf, i - 1)
-        elif axis == 1:
-            dx = center(yf, j) - center(yf, j - 1)
-        else:
-            dx = center(zf, k) - center(zf, k - 1)
-        grad = mat33r()  # grad[i, b] = du_i / dx_b
-        uf = vec3r()
-        for c in range(DIM):
-            v = 2 * NM + c
-            uf[c] = real(0.5) * (w[v, kl, jl, il] + w[v, k, j, i])
-            for b in range(DIM):
-                # (the row before the branches: a closure constant first named inside an if becomes a branch
-                # variable in Warp's codegen, undefined where the branch is not taken, and the loops over it stop
-                # unrolling; with D = 1 that zeroed the stress)
-                row = c * DIM + b
-                if b == axis:
-                    grad[c, b] = (w[v, k, j, i] - w[v, kl, jl, il]) / dx
-                elif lo_kind == 1:  # behind a physical side: the interior cell's gradient only
-                    grad[c, b] = g[row, k, j, i]
-                elif hi_kind == 1:
-                    grad[c, b] = g[row, kl, jl, il]
-                else:  # both cells real (a halo or periodic ghost copies one): their mean
-                    gl = g[row, kl, jl, il]
-                    if lo_kind == 2:
-                        gl = tangential_gradient(w, v, kl, jl, il, b, xf, yf, zf)
-                    elif lo_kind == 3:
-                        gl = g[row, kl + dk * wrap, jl + dj * wrap, il + di * wrap]
-                    gr = g[row, k, j, i]
-                    if hi_kind == 2:
-                        gr = tangential_gradient(w, v, k, j, i, b, xf, yf, zf)
-                    elif hi_kind == 3:
-                        gr = g[row, k - dk * wrap, j - dj * wrap, i - di * wrap]
-                    grad[c, b] = real(0.5) * (gl + gr)
-        div = real(0.0)
-        for c in range(DIM):
-            div = div + grad[c, c]
-        if axisym != 0 and axis == 1:
-            div = div + uf[0] / center(xf, i)
-        if axisym != 0 and axis == 0 and xf[i] > real(0.0):  # the hoop part u_r / r of div u at the r-face radius
-            div = div + uf[0] / xf[i]
-        tau = vec3r()
-        work = real(0.0)
-        for c in range(DIM):
-            # grad[c, axis] and grad[axis, c] picked with compile-time indices (axis is a run-time argument here:
-            # indexing the matrix with it would put it in local memory on CUDA unless this function is inlined)
-            gca = grad[c, 0]
-            gac = grad[0, c]
-            for b in range(1, DIM):
-                if b == axis:
-                    gca = grad[c, b]
-                    gac = grad[b, c]
-            t = mu * (gca + gac)
-            if c == axis:
-                t = t - real(2.0) / real(3.0) * mu * div
-            tau[c] = t
-            work = work + t * uf[c]
-        return tau, work
-
-    @wp.kernel(module=ns.module, enable_backward=False)
-    def add_viscous_divergence(w: Arr, visc: Vec, g: Arr, axisym: int, nx: int, ny: int, nz: int, open_sides: int,
-                               wrap_sides: int,
-                               xf: Vec, yf: Vec, zf: Vec, hx: int, hy: int, hz: int, rhs: Arr):
+    @wp.kernel(module=ns.module, enable_backward=False, **options)
+    def add_viscous_divergence(w: Vec, visc: Vec, g: Vec, axisym: int, nx: int, ny: int, nz: int, open_sides: int,
+                               wrap_sides: int, xf: Vec, yf: Vec, zf: Vec, hx: int, hy: int, hz: int, sy: int,
+                               sz: int, plane: int, rhs: Vec):
         """rhs += viscous stress divergence of every axis in turn (x, then the hoop term, then y, z: the order
-        of the former one launch per axis) on interior cells; g from ``viscous_cell_gradients``."""
+        of the former one launch per axis) on interior cells; g from ``viscous_cell_gradients`` (and
+        ``viscous_halo_gradients`` on MPI-internal sides); flat arrays (value v of cell at v plane + cell).
+
+        The face between cells L and R normal to a: mu_f = (mu_L + mu_R) / 2, u_f = (u_L + u_R) / 2,
+        n_c = (u_c,R - u_c,L) / dx (= grad[c, a]) and the tangential entries grad[c, b] (b != a) as the mean of
+        both cells' stored gradients, except where one of them is a ghost: behind a physical side (side_kind 1)
+        the interior cell's own, behind a periodic side (3) the image's ``ncell`` cells along a, behind an MPI
+        side (2) the ghost's (viscous_halo_gradients).  Only grad[c, c] (div u) and grad[a, c] (tau) enter."""
         kk, jj, ii = wp.tid()
         i = ii + hx
         j = jj + hy
         k = kk + hz
         n = NM
-        uz_z = DIM + 1  # row of du_z/dz in g (named here, outside the branches: see face_stress)
+        uz_z = DIM + 1  # row of du_z/dz in g (named here, outside the branches: see below)
+        cell = k * sz + j * sy + i
+        stride = wp.vec3i(1, sy, sz)
+        index = wp.vec3i(i, j, k)
+        halo = wp.vec3i(hx, hy, hz)
+        cells = wp.vec3i(nx, ny, nz)
+        # the cell's own values, read once
+        mu_c = cell_mu(w, visc, cell, plane)
+        u_c = vec3r()
+        for c in range(DIM):
+            u_c[c] = w[(UROW + c) * plane + cell]
+        g_c = vecgr()
+        for r in range(DIM * DIM):
+            g_c[r] = g[r * plane + cell]
         acc = vec4r()  # rhs of rho u_0 .. rho u_{D-1}, E
         for d in range(DIM1):
-            acc[d] = rhs[3 * n + d, k, j, i]
+            acc[d] = rhs[(3 * n + d) * plane + cell]
         for axis in range(DIM):
-            di = 0
-            dj = 0
-            dk = 0
-            c = i
-            f0 = xf[i]
-            f1 = xf[i + 1]
-            h = hx
-            ncell = nx
-            if axis == 0:
-                di = 1
-            elif axis == 1:
-                dj = 1
-                c = j
+            s = stride[axis]
+            ca = index[axis]
+            h = halo[axis]
+            ncell = cells[axis]
+            # face coordinates f0 (minus face), f1 (plus face) and the centre distances across both faces
+            if wp.static(axis == 0):
+                f0 = xf[i]
+                f1 = xf[i + 1]
+                dxm = center(xf, i) - center(xf, i - 1)
+                dxp = center(xf, i + 1) - center(xf, i)
+            elif wp.static(axis == 1):
                 f0 = yf[j]
                 f1 = yf[j + 1]
-                h = hy
-                ncell = ny
+                dxm = center(yf, j) - center(yf, j - 1)
+                dxp = center(yf, j + 1) - center(yf, j)
             else:
-                dk = 1
-                c = k
                 f0 = zf[k]
                 f1 = zf[k + 1]
-                h = hz
-                ncell = nz
-            lo_kind = 0  # the first / last cell's outer neighbour (face_stress): 0 on interior faces
+                dxm = center(zf, k) - center(zf, k - 1)
+                dxp = center(zf, k + 1) - center(zf, k)
+            lo_kind = 0  # the first / last cell's outer neighbour: 0 on interior faces
             hi_kind = 0
-            if c == h:
+            if ca == h:
                 lo_kind = side_kind(open_sides, wrap_sides, 2 * axis)
-            if c == h + ncell - 1:
+            if ca == h + ncell - 1:
                 hi_kind = side_kind(open_sides, wrap_sides, 2 * axis + 1)
-            tm, wm = face_stress(w, visc, g, axis, axisym, k, j, i, dk, dj, di, lo_kind, 0, ncell, xf, yf, zf)
-            tp, wpl = face_stress(w, visc, g, axis, axisym, k + dk, j + dj, i + di, dk, dj, di, 0, hi_kind, ncell,
-                                  xf, yf, zf)
+            tm = vec3r()
+            tp = vec3r()
+            wm = real(0.0)
+            wpl = real(0.0)
+            for side in range(2):  # 0: the minus face (cell - e_a | cell), 1: the plus face (cell | cell + e_a)
+                if wp.static(side == 0):
+                    other = cell - s
+                    kind = lo_kind
+                    dx = dxm
+                    rf = f0
+                else:
+                    other = cell + s
+                    kind = hi_kind
+                    dx = dxp
+                    rf = f1
+                # the other cell's gradients are read at ``source``: itself, or its periodic image
+                source = other
+                if wp.static(side == 0):
+                    source = wp.where(kind == 3, other + ncell * s, other)
+                else:
+                    source = wp.where(kind == 3, other - ncell * s, other)
+                own = kind == 1  # behind a physical side: the interior cell's gradient only
+                mu_o = cell_mu(w, visc, other, plane)
+                if wp.static(side == 0):
+                    mu = real(0.5) * (mu_o + mu_c)
+                else:
+                    mu = real(0.5) * (mu_c + mu_o)
+                uf = vec3r()
+                nrm = vec3r()  # grad[c, axis]
+                for c in range(DIM):
+                    u_o = w[(UROW + c) * plane + other]
+                    if wp.static(side == 0):
+                        uf[c] = real(0.5) * (u_o + u_c[c])
+                        nrm[c] = (u_c[c] - u_o) / dx
+                    else:
+                        uf[c] = real(0.5) * (u_c[c] + u_o)
+                        nrm[c] = (u_o - u_c[c]) / dx
+                # tangential entries grad[c, c] and grad[axis, c] (c != axis)
+                diag = vec3r()
+                tang = vec3r()
+                for c in range(DIM):
+                    if wp.static(c != axis):
+                        for e in range(2):
+                            if wp.static(e == 0):
+                                r = wp.static(c * DIM + c)
+                            else:
+                                r = wp.static(axis * DIM + c)
+                            go = g[r * plane + source]
+                            if wp.static(side == 0):
+                                mean = real(0.5) * (go + g_c[r])
+                            else:
+                                mean = real(0.5) * (g_c[r] + go)
+                            val = wp.where(own, g_c[r], mean)
+                            if wp.static(e == 0):
+                                diag[c] = val
+                            else:
+                                tang[c] = val
+                div = real(0.0)
+                for c in range(DIM):
+                    if wp.static(c == axis):
+                        div = div + nrm[c]
+                    else:
+                        div = div + diag[c]
+                if wp.static(axis == 1):
+                    if axisym != 0:
+                        div = div + uf[0] / center(xf, i)
+                if wp.static(axis == 0):
+                    if axisym != 0 and rf > real(0.0):  # the hoop part u_r / r of div u at the r-face radius
+                        div = div + uf[0] / rf
+                tau = vec3r()
+                work = real(0.0)
+                for c in range(DIM):
+                    gac = nrm[c]
+                    if wp.static(c != axis):
+                        gac = tang[c]
+                    t = mu * (nrm[c] + gac)
+                    if wp.static(c == axis):
+                        t = t - real(2.0) / real(3.0) * mu * div
+                    tau[c] = t
+                    work = work + t * uf[c]
+                if wp.static(side == 0):
+                    tm = tau
+                    wm = work
+                else:
+                    tp = tau
+                    wpl = work
             inv = real(1.0) / (f1 - f0)
             am = inv
             ap = inv
-            radial = axisym != 0 and axis == 0
-            if radial:
-                rc = real(0.5) * (f0 + f1)
-                am = f0 * inv / rc
-                ap = f1 * inv / rc
+            if wp.static(axis == 0):
+                if axisym != 0:
+                    rc = real(0.5) * (f0 + f1)
+                    am = f0 * inv / rc
+                    ap = f1 * inv / rc
             for d in range(DIM):
                 acc[d] = acc[d] + ap * tp[d] - am * tm[d]
             acc[DIM] = acc[DIM] + ap * wpl - am * wm
-            if radial:
-                rc = real(0.5) * (f0 + f1)
-                ur = w[2 * n, k, j, i]
-                dur = g[0, k, j, i]  # tangential_gradient of u_r along r
-                duz = g[uz_z, k, j, i]  # of u_z along z
-                mu = cell_mu(w, visc, k, j, i)
-                divc = dur + ur / rc + duz
-                tt = real(2.0) * mu * ur / rc - real(2.0) / real(3.0) * mu * divc
-                acc[0] = acc[0] - tt / rc
+            if wp.static(axis == 0):
+                if axisym != 0:
+                    rc = real(0.5) * (f0 + f1)
+                    ur = u_c[0]
+                    dur = g_c[0]  # tangential_gradient of u_r along r
+                    duz = g_c[uz_z]  # of u_z along z
+                    divc = dur + ur / rc + duz
+                    tt = real(2.0) * mu_c * ur / rc - real(2.0) / real(3.0) * mu_c * divc
+                    acc[0] = acc[0] - tt / rc
         for d in range(DIM1):
-            rhs[3 * n + d, k, j, i] = acc[d]
+            rhs[(3 * n + d) * plane + cell] = acc[d]
 
     @wp.kernel(module=ns.module, enable_backward=False)
-    def max_viscous_rate(w: Arr, visc: Vec, xf: Vec, yf: Vec, zf: Vec, hx: int, hy: int, hz: int, out: Vec):
+    def max_viscous_rate(w: wp.array4d(dtype=real), visc: Vec, xf: Vec, yf: Vec, zf: Vec, hx: int, hy: int, hz: int,
+                         out: Vec):
         """out[0] = max over cells of nu / dx_min^2 (nu = mu_mix / rho), for dt <= 1 / (2 dim out)."""
         kk, jj, ii = wp.tid()
         i = ii + hx
         j = jj + hy
         k = kk + hz
         rho = real(0.0)
+        mu = real(0.0)
         for m in range(NM):
             rho = rho + w[m, k, j, i] * w[NM + m, k, j, i]
+            mu = mu + w[m, k, j, i] * visc[m]
         dx = xf[i + 1] - xf[i]
         if DIM > 1:
             dx = wp.min(dx, yf[j + 1] - yf[j])
         if DIM > 2:
             dx = wp.min(dx, zf[k + 1] - zf[k])
-        wp.atomic_max(out, 0, cell_mu(w, visc, k, j, i) / rho / (dx * dx))
+        wp.atomic_max(out, 0, mu / rho / (dx * dx))
 
     ns.viscous_cell_gradients, ns.add_viscous_divergence = viscous_cell_gradients, add_viscous_divergence
+    ns.viscous_halo_gradients = viscous_halo_gradients
     ns.max_viscous_rate = max_viscous_rate
     ns.GRADIENT_VALUES = DIM * DIM  # rows of viscous_cell_gradients' output
