@@ -15,10 +15,11 @@ real grid and initial primitives (plus a random velocity):
 
 Prints per version the time of one evaluation (gradients + divergence) and of each kernel alone (CUDA: events
 around ``--reps`` launches after 3 warm ones, the right-hand side not zeroed in between; CPU: the wall clock),
-the ratios legacy / this and stored / this (the speed-ups), and how each right-hand side compares with legacy's: on the CPU they
-must be equal bit for bit (exit 1 otherwise); on CUDA the compiler may contract multiply-adds differently in the
-restructured code, so the largest difference is printed and only a gross one (> 1e-3 of the largest |rhs|)
-fails.  The timings are printed twice (all versions, then all again) to show the run-to-run spread.
+twice (all versions, then all again: the run-to-run spread), each as soon as measured, then one summary line per
+version with the speed-ups legacy/this and stored/this and how its right-hand side compares with legacy's: on
+the CPU they must be equal bit for bit (exit 1 otherwise); on CUDA the compiler may contract multiply-adds
+differently in the restructured code, so the largest difference is printed and only a gross one (> 1e-3 of the
+largest |rhs|) fails.
 """
 from __future__ import annotations
 
@@ -146,14 +147,21 @@ def main(argv=None) -> int:
                 fn()
         return run
 
+    t0 = time.perf_counter()
+    for name, (_, kernels) in versions.items():  # compile (first launch) outside the timings
+        evaluation(kernels)()
+    wp.synchronize()
+    print(f"built and ran each version once in {time.perf_counter() - t0:.1f} s", flush=True)
     rounds = []
-    for _ in range(2):
+    for n in range(2):
         t = {}
         for name, (_, kernels) in versions.items():
             t[name] = {"total": timed(evaluation(kernels))}
             if len(kernels) > 1:
                 for kname, fn in kernels.items():
                     t[name][kname] = timed(fn)
+            print(f"round {n + 1} {name}: " + ", ".join(f"{k} {v:.3f}" for k, v in t[name].items()) + " ms",
+                  flush=True)
         rounds.append(t)
 
     # the comparison: one evaluation each from a zero right-hand side
@@ -165,25 +173,25 @@ def main(argv=None) -> int:
     ref = results["legacy"]
     scale = float(np.abs(ref).max())
     print(f"{a.case} on {wp.get_device(sv.device).name}: {g.cell_count} cells, {sv.nmat} material(s), {sv.dim}D, "
-          f"{real.__name__}; one viscous rhs evaluation, {a.reps} reps, ms (two rounds):")
+          f"{real.__name__}, scratch {sv.visc_grad.capacity / 1e6:.1f} MB; one viscous rhs evaluation, ms "
+          f"(round 1 / round 2; {a.reps} reps each), max |rhs| {scale:.3e}:")
     ok = True
     for name in versions:
         tot = [r[name]["total"] for r in rounds]
         mean = 0.5 * sum(tot)
-        ratios = ""
+        line = f"  {name:8s} {tot[0]:7.3f} {tot[1]:7.3f}"
+        for kname, short in (("viscous_cell_gradients", "grad"), ("add_viscous_divergence", "div")):
+            if kname in rounds[0][name]:
+                line += f" | {short} {rounds[0][name][kname]:7.3f} {rounds[1][name][kname]:7.3f}"
         for base in ("legacy", "stored"):
             if base in versions and base != name:
-                ratios += f"  {base} / this {0.5 * sum(r[base]['total'] for r in rounds) / mean:5.2f}"
-        print(f"  {name:10s} {tot[0]:8.3f} {tot[1]:8.3f}{ratios}")
-        for kname in rounds[0][name]:
-            if kname != "total":
-                print(f"      {kname:26s} {rounds[0][name][kname]:8.3f} {rounds[1][name][kname]:8.3f}")
+                line += f" | {base}/this {0.5 * sum(r[base]['total'] for r in rounds) / mean:5.2f}"
         if name != "legacy":
             same = bool(np.array_equal(ref, results[name]))
             diff = float(np.abs(ref - results[name]).max())
-            print(f"      rhs vs legacy: bitwise equal {same}, max |diff| {diff:.3e} of max |rhs| {scale:.3e}")
+            line += f" | rhs {'bitwise equal' if same else f'max |diff| {diff:.2e}'}"
             ok = ok and (same if not cuda else diff <= 1e-3 * scale)
-    print(f"  scratch {sv.visc_grad.capacity / 1e6:.1f} MB ({sv.kv.GRADIENT_VALUES} values per padded cell)")
+        print(line)
     return 0 if ok else 1
 
 
