@@ -18,11 +18,21 @@ sends a rho c V0 ~ 150 MPa water-hammer pulse) rolls the shear layer up into rin
 m = 1..4 (2 % each, seed 0) seed the streamwise vortices.
 
 r-z (default, CPU): 12 cells per D, r <= 6 D, standoff 5 D: ~4300 cells, t_end = 24 D / V0 = 120 us (the
-jet reaches the wall at ~8 D / V0 and the wall jet the side at ~20 D / V0), a few minutes on 2 cores.
+jet reaches the wall at ~10.5 D / V0 -- wall-centre pressure above P_amb + dP / 2 -- and the wall-jet head,
+tau_w > 500 Pa, passes r = 3 / 5 / 7 D at ~15.4 / 20.4 / 28.3 D / V0 with half_width=8), ~1.5 min on 2 cores.
 3D (``dim3=True``, GPU): full azimuth, no symmetry planes, --param cells_per_d=24 (wall spacing D / 24;
 wall_stretch=2.2 brings the wall spacing to ~D / 48 by a sinh clustering), domain
 +-8 D (half_width=8).  Statistics (report 'jet', gpucav/fluid/jetstats.py) are time averages over the
 output samples after ``average_after`` D / V0.  fig09_wall_jet and fig10_wall_shear use this run.
+
+Lower sound speed (``--param sound_speed=500``, m/s; default: real water): the carrier flow is incompressible,
+but the acoustic CFL on the D / 48 wall cells sets dt ~ 2 ns; a Tillotson liquid with c = 500 m/s (Mach 0.2,
+same density and viscosity, see water()) takes ~2.6x fewer steps.  r-z at 12 cells/D, +-8 D, 60 D / V0,
+statistics over 36-60 D / V0 (session 9): wall-jet u_m, n_half at r = 3..7 D and the mean wall shear there
+within 2.7 % of real water, potential core and centreline within 0.2 %, arrival at the wall unchanged; at
+r = 2 D (the turning region) u_m +7.9 % and the mean wall shear +8.9 %; c = 750 m/s (Mach 0.13) gives 0.35-0.5
+of each difference (r = 2 D: +2.8 %, +3.3 %), near the Ma^2 ratio 0.37 (Ma: 0.50).  Not for cavitating runs:
+bubble collapse and water hammer need the real c.
 """
 import math
 
