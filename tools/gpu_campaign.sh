@@ -156,8 +156,16 @@ R)  # the cavitating jet at the submerged-jet resolution (issue 14): 24 cells/D,
   WL=${WL:-500}
   TAIL=12 step fig13_3d24 $((WL + 60)) $G run fig13_cavitating_jet --device cuda --no-progress --set output.vtk_frames=0 --out /tmp/runs/fig13_3d24 --wall-limit "$WL" --param dim3=true --param cells_per_d=24 --param half_width=4 --param host_density=3e12 --param sigma=0.3 --param t_flow=20 --param rms_after=10 --param events_after=13 --param precision=float32 ${RESTART13:+--restart "$RESTART13"}
   ;;
+T)  # issue 13: the 3D jet at 24 cells/D with the liquid's sound speed lowered to 500 m/s (Mach 0.2; r-z check in
+    # the README), to 45 D/V0 with statistics after 36, wall probes at r = 0..7 D; ~43k steps, three calls of
+    # WL ~500 s chained by RESTART08C=/tmp/runs/fig08_3d_c500/checkpoints/wall_limit.h5 (exit code 4: continue)
+  PTS='[[0,0,0.0025],[0.0005,0,0.0025],[0.001,0,0.0025],[0.0015,0,0.0025],[0.002,0,0.0025],[0.0025,0,0.0025],[0.003,0,0.0025],[0.0035,0,0.0025]]'
+  JET08C="--param dim3=true --param cells_per_d=24 --param half_width=8 --param wall_stretch=2.2 --param precision=float32 --param sound_speed=500 --param t_flow=${TFLOW08C:-45} --param average_after=${AVG08C:-36}"
+  WL=${WL:-500}
+  TAIL=6 step fig08_3d_c500 $((WL + 60)) $G run fig08_submerged_jet --device cuda --no-progress --set output.vtk_frames=0 --set "fluid.probes.points=$PTS" --out /tmp/runs/fig08_3d_c500 --wall-limit "$WL" $JET08C ${RESTART08C:+--restart "$RESTART08C"}
+  ;;
 esac
 # every log and run summary in one file (the device returns at most 8 files)
-(cd /tmp && tar -czf "$OUT/camp_${1:-A}.tgz" $(cd /tmp; ls -d runs/*/summary.json runs/*/case.json runs/fig07_study/*.json runs/fig07_study/wall_load_512.h5 runs/*/*.png runs/fig08_3d/series.h5 runs/fig13_3d/series.h5 runs/fig13_3d/wall_events.h5 runs/fig13_3d24/series.h5 runs/fig13_3d24/wall_events.h5 2>/dev/null) -C "$OUT" $(cd "$OUT"; ls *.log *.json 2>/dev/null)) 2>/dev/null
+(cd /tmp && tar -czf "$OUT/camp_${1:-A}.tgz" $(cd /tmp; ls -d runs/*/summary.json runs/*/case.json runs/fig07_study/*.json runs/fig07_study/wall_load_512.h5 runs/*/*.png runs/fig08_3d/series.h5 runs/fig08_3d_c500/series.h5 runs/fig13_3d/series.h5 runs/fig13_3d/wall_events.h5 runs/fig13_3d24/series.h5 runs/fig13_3d24/wall_events.h5 2>/dev/null) -C "$OUT" $(cd "$OUT"; ls *.log *.json 2>/dev/null)) 2>/dev/null
 echo "campaign ${1:-A} done in $(( $(date +%s) - T0 )) s"
 exit 0
