@@ -8,10 +8,10 @@ real grid and initial primitives (plus a random velocity):
 * ``new``: the solver's kernels (kernels/fluid/viscous.py: flat arrays, selects for the side rules, only the
   stress's own entries; 2026-12-25, visc-fast);
 * ``new_rNN``: the same with add_viscous_divergence built with at most NN registers a thread (``--max-registers``;
-  default 64: 4 blocks of 256 per SM instead of 3 at its natural 78, for 24 bytes of spill on sm_90).
+  default 48: 5 blocks of 256 per SM instead of 4 at its natural 64, for 72 bytes of spill on sm_90).
 
     python tools/visc_kernel_bench.py CASE [--param name=value ...] [--set a.b=value ...] [--reps 20]
-                                      [--device cuda] [--max-registers 64 ...] [--only legacy,stored,new]
+                                      [--device cuda] [--max-registers 48 ...] [--only legacy,stored,new]
 
 Prints per version the time of one evaluation (gradients + divergence) and of each kernel alone (CUDA: events
 around ``--reps`` launches after 3 warm ones, the right-hand side not zeroed in between; CPU: the wall clock),
@@ -41,10 +41,10 @@ def main(argv=None) -> int:
     ap.add_argument("--reps", type=int, default=20)
     ap.add_argument("--device", default="cuda")
     ap.add_argument("--max-registers", type=int, action="append", default=None,
-                    help="register caps of extra 'new' variants (default 64; 0: none)")
+                    help="register caps of extra 'new' variants (default 48; 0: none)")
     ap.add_argument("--only", default="", help="comma-separated versions to run (default all)")
     a = ap.parse_args(argv)
-    caps = [r for r in (a.max_registers if a.max_registers is not None else [64]) if r > 0]
+    caps = [r for r in (a.max_registers if a.max_registers is not None else [48]) if r > 0]
 
     import warp as wp
 

@@ -34,7 +34,11 @@ all 6 tangential entries of a face were formed where 4 are used.  Now:
   (its mu, its velocity and the 2 (D - 1) tangential gradients the stress uses);
 * the side rules are selects, not branches: a physical side takes the cell's own gradient, a periodic side the
   image's (an index shift), an MPI side the ghost's, which ``viscous_halo_gradients`` stored before;
-* the axis, the face side and the component are compile-time constants (``wp.static``) everywhere.
+* the axis, the face side and the component are compile-time constants (``wp.static``) everywhere;
+* each face's stress is added to the accumulator as soon as it is evaluated.
+
+sm_90 (tools/visc_cubin_report.py), float32, 1 material, 3D: 64 registers (4 blocks per SM), 0 bytes of local
+memory, 2008 instructions, 78 global loads; viscous_cell_gradients 32 registers, 30 loads.
 
 Every stored or accumulated value still comes from the same floating-point operations in the same order, so
 CPU results are bitwise the same as the former kernels (tests/test_fluid_viscous_gradients.py against
@@ -204,11 +208,18 @@ def build(real, ns, max_registers=None) -> None:
                 lo_kind = side_kind(open_sides, wrap_sides, 2 * axis)
             if ca == h + ncell - 1:
                 hi_kind = side_kind(open_sides, wrap_sides, 2 * axis + 1)
-            tm = vec3r()
-            tp = vec3r()
-            wm = real(0.0)
-            wpl = real(0.0)
-            for side in range(2):  # 0: the minus face (cell - e_a | cell), 1: the plus face (cell | cell + e_a)
+            inv = real(1.0) / (f1 - f0)
+            am = inv
+            ap = inv
+            if wp.static(axis == 0):
+                if axisym != 0:
+                    rc = real(0.5) * (f0 + f1)
+                    am = f0 * inv / rc
+                    ap = f1 * inv / rc
+            # 1: the plus face (cell | cell + e_a), then 0: the minus face (cell - e_a | cell), each added to acc as
+            # soon as it is evaluated: acc + ap tau_+ - am tau_- in two steps, the same two roundings as one
+            # expression, with one face's values live at a time (64 registers instead of 78 on sm_90, float32 3D)
+            for side in range(1, -1, -1):
                 if wp.static(side == 0):
                     other = cell - s
                     kind = lo_kind
@@ -284,23 +295,14 @@ def build(real, ns, max_registers=None) -> None:
                         t = t - real(2.0) / real(3.0) * mu * div
                     tau[c] = t
                     work = work + t * uf[c]
-                if wp.static(side == 0):
-                    tm = tau
-                    wm = work
+                if wp.static(side == 1):
+                    for d in range(DIM):
+                        acc[d] = acc[d] + ap * tau[d]
+                    acc[DIM] = acc[DIM] + ap * work
                 else:
-                    tp = tau
-                    wpl = work
-            inv = real(1.0) / (f1 - f0)
-            am = inv
-            ap = inv
-            if wp.static(axis == 0):
-                if axisym != 0:
-                    rc = real(0.5) * (f0 + f1)
-                    am = f0 * inv / rc
-                    ap = f1 * inv / rc
-            for d in range(DIM):
-                acc[d] = acc[d] + ap * tp[d] - am * tm[d]
-            acc[DIM] = acc[DIM] + ap * wpl - am * wm
+                    for d in range(DIM):
+                        acc[d] = acc[d] - am * tau[d]
+                    acc[DIM] = acc[DIM] - am * work
             if wp.static(axis == 0):
                 if axisym != 0:
                     rc = real(0.5) * (f0 + f1)
