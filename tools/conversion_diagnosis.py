@@ -95,7 +95,16 @@ def _hook(self, t: float) -> None:
                 "p_min": float(p.min()), "ke": ke, "counters": cnt, "a_nuc_max": float(a.max()),
                 "n_gas_cells": int((ag > 0.5).sum()), "n_mixed": int(((ag > 1e-3) & (ag < 0.999)).sum()),
                 "ag_corner": float(ag[0, 0, 0]), "p_corner": float(p[0, 0, 0]),
-                "L": float(x[0][-1] + 0.5 * dx)})
+                "L": float(x[0][-1] + 0.5 * dx), **_nucleus(self)})
+
+
+def _nucleus(self) -> dict:
+    """Nucleus 0's state after this step (NaN while it is not an active nucleus): R, R', R'', sigma, p_enc (p_new,
+    the sample after the self-correction), the self-correction pself (raw sample = p_enc + pself), p_old."""
+    s = self.solver
+    names = ("R", "Rd", "Rdd", "sigma", "p_new", "pself", "p_old", "a_s")
+    on = bool(s.used) and int(self._get("active", 0))
+    return {f"nuc_{n}": (float(getattr(s, n)[0:1].numpy()[0]) if on else math.nan) for n in names}
 
 
 def ode(R0, Rd0, pg_at_R0, t0, t1, case):
@@ -115,6 +124,9 @@ def main() -> int:
     ap.add_argument("--param", action="append", default=[])
     ap.add_argument("--set", action="append", default=[])
     ap.add_argument("--device", default="cpu", help="cpu (default) or cuda")
+    ap.add_argument("--restart", default=None, help="go on from this checkpoint (its case: --param / --set as written)")
+    ap.add_argument("--force-restart", action="store_true",
+                    help="diagnostic: restart even where the case differs from the checkpoint's (nuclei options)")
     ap.add_argument("--no-relax-reset", action="store_true",
                     help="diagnostic: relaxation without step 3's reset of the phase energies (kernels/fluid/relax.py)")
     a = ap.parse_args()
@@ -132,9 +144,13 @@ def main() -> int:
 
     def summ(self, series):
         holder["events"] = self.events
+        holder["conv"] = self
         return orig_summary(self, series)
     conv_mod.Conversion.summary = summ
-    res = run_case(case, a.out, select_device(a.device), progress=False)
+    if a.force_restart:
+        import gpucav.runner as runner_mod
+        runner_mod.check_restart_compatible = lambda case, saved: None
+    res = run_case(case, a.out, select_device(a.device), progress=False, restart=a.restart)
     out = Path(a.out)
     ev = holder.get("events", [])
     keys = [k for k in REC[0] if k != "counters"]
@@ -180,6 +196,16 @@ def main() -> int:
             fh.write(" ".join(f"{arr[c][i]:11.4g}" if c in arr else f"{'-':>11s}" for c in cols) + "\n")
     print(json.dumps({k: v for k, v in res.summary.items()} if hasattr(res, "summary") else {}, default=str)[:3000])
     head = headline(arr, res.summary if hasattr(res, "summary") else {})
+    conv = holder.get("conv")
+    if conv is not None and conv.probe and conv.probe_cell is not None:  # the pressure spike of each conversion
+        from gpucav.nuclei.conversion_report import driving_amplitude, spike_at
+
+        tp, pp = (np.array([x[i] for x in conv.probe]) for i in (0, 1))
+        xp = np.asarray(conv.ginfo.lo) + (np.asarray(conv.probe_cell) + 0.5) * conv.dx
+        far = max((float(np.linalg.norm(xp - np.asarray(e["center"]))) for e in ev), default=0.0)
+        amp = driving_amplitude(case.driving, case.time.t_end)
+        head["spikes"] = [[e["kind"], float(e["t"]), spike_at(tp, pp, e["t"], 2.0 * far / conv.liquid.c) / amp] for e in ev]
+        np.savez(out / "probe.npz", t=tp, p=pp)
     (out / "headline.json").write_text(json.dumps(head, indent=1))
     print("HEADLINE " + json.dumps(head))
     return 0
