@@ -163,6 +163,11 @@ class NucleiConfig:
     include_viscosity: bool = True
     two_way: bool = True  # deposit the void fraction, its rate and the drag reaction into the fluid
     self_correction: bool = True  # remove the bubble's own deposited near field from p_enc (Maeda & Colonius 2018)
+    # the self-correction with the kernel width's rate (sigma = kernel_width R for R > dx_ref shrinks and grows
+    # with the bubble: its smoothed potential changes by that too; kernels/nuclei/dynamics.py correct_pressure).
+    # 3D only (the r-z ring correction has no such term yet).  Off: the former correction, which at R > dx_ref
+    # leaves rho R R'^2 / (2 sigma sqrt(pi)) of the bubble's own field in p_enc (issue 12, docs/notes/issue12-after-down.md)
+    self_correction_width_rate: bool = False
     correction_lag: float = 1.0  # the self-correction relaxes to its incompressible value over lag * sigma / c (0: at once) [-]
     kernel_width: float = 1.0  # sigma = kernel_width * max(dx_ref, R), dx_ref = (dx dy dz)^(1/3) [-]
     max_stencil: int = 6  # cap on the stencil half-width ceil(3 sigma / dx) (of the ratio 1e-12 low) [cells]
@@ -235,6 +240,8 @@ def check_case(case) -> list[str]:
             p.append(f"nuclei.inflow.side: on an r-z grid only the axial sides y_lo / y_hi, got {nc.inflow.side!r}")
         if nc.report != NucleiReport.NONE:
             p.append(f"nuclei.report: {nc.report.value!r} needs a 3D grid")
+        if nc.self_correction_width_rate:
+            p.append("nuclei.self_correction_width_rate: needs a 3D grid (the r-z ring correction has no width-rate term)")
     for a, ax in enumerate(fl.axes):
         if getattr(ax, "stretch", 0.0):
             p.append(f"nuclei: fluid.axes.{a} must be uniform (stretch 0) for the nuclei kernels")

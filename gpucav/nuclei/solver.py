@@ -211,7 +211,8 @@ class NucleiSolver:
         c = self.cfg
         wp.launch(self.k.correct_pressure, dim=self.capacity, device=self.device,
                   inputs=[self.p_new, self.R, self.Rd, self.Rdd, self.sigma, self.active, float(self.liquid.rho),
-                          float(self.liquid.c), float(dt), float(c.correction_lag), int(c.self_correction and c.two_way)],
+                          float(self.liquid.c), float(dt), float(c.correction_lag), int(c.self_correction and c.two_way),
+                          int(c.self_correction_width_rate), float(np.prod(self.grid.dx) ** (1.0 / 3.0))],
                   outputs=[self.pself])
         if not self.sampled:
             wp.copy(self.p_old, self.p_new)

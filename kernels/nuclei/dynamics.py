@@ -329,16 +329,24 @@ def build(real, ns) -> None:
     @wp.kernel(module=M, enable_backward=False)
     def correct_pressure(p_s: wp.array(dtype=f64), R: wp.array(dtype=f64), Rd: wp.array(dtype=f64),
                          Rdd: wp.array(dtype=f64), sigma: wp.array(dtype=f64), active: wp.array(dtype=wp.int32),
-                         rho: f64, c: f64, dt: f64, lag: f64, on: int, pself: wp.array(dtype=f64)):
+                         rho: f64, c: f64, dt: f64, lag: f64, on: int, wrate: int, dxr: f64,
+                         pself: wp.array(dtype=f64)):
         """p_enc = sampled p - the bubble's own deposited near field.  A volume source Q(t) = 4 pi R^2 R' spread
         with a Gaussian of width sigma raises the incompressible pressure at x by rho Q' (G * 1/(4 pi r))(x);
         averaged again with the same Gaussian it is rho (R^2 R'' + 2 R R'^2) / (sigma sqrt(pi))
-        (the mean of 1/|x - y| over two independent Gaussians is 2 / (sqrt(2 pi) sigma sqrt 2) ... = 1/(sigma sqrt(pi)))."""
+        (the mean of 1/|x - y| over two independent Gaussians is 2 / (sqrt(2 pi) sigma sqrt 2) ... = 1/(sigma sqrt(pi))).
+        ``wrate`` (nuclei.self_correction_width_rate): also the term of the kernel width's rate.  The potential of
+        the smoothed source is -Q erf(r / (sqrt 2 sigma)) / (4 pi r); where sigma = kernel_width R (R > dx_ref) its
+        time derivative holds -Q sigma' d/dsigma of it, whose mean over the sampling Gaussian is
+        -Q sigma' / (8 pi sqrt(pi) sigma^2): with sigma' / sigma = R' / R the bracket becomes R^2 R'' + 1.5 R R'^2
+        (gpucav/nuclei/pockets.py smoothed_field holds the same term)."""
         b = wp.tid()
         if active[b] == 0 or on == 0:
             return
         r = R[b]
         inc = rho * (r * r * Rdd[b] + f64(2.0) * r * Rd[b] * Rd[b]) / (sigma[b] * f64(1.7724538509055159))
+        if wrate != 0 and r > dxr:
+            inc = rho * (r * r * Rdd[b] + f64(1.5) * r * Rd[b] * Rd[b]) / (sigma[b] * f64(1.7724538509055159))
         # the grid builds this field up over the acoustic time of the kernel, tau = lag sigma / c: relax to it
         tau = lag * sigma[b] / c
         ps = pself[b] + (inc - pself[b]) * (f64(1.0) - wp.exp(-dt / tau))
