@@ -36,7 +36,19 @@ before the way back), independent of dt.  Measured (docs/notes/relax-entropy.md,
 R_eq_error_max 147 -> 63 % (12^3) and 97 -> 64 % (24^3), the resolved phase against its restarted ODE
 15.6 -> 12.9 % (now the growth deficit of a 1-2-cell sphere) and 8.4 -> 2.4 %; the nucleus after the way back
 4.2 -> 11.9 % and 16.7 -> 25.9 % (an earlier way back, cooler gas).
+
+The nucleus after the way back (docs/notes/issue12-after-down.md): its self-correction takes the kernel width's
+rate into account (``nuclei.self_correction_width_rate``: sigma = kernel_width R shrinks with the collapsing
+nucleus above dx, which the former correction missed, 0.8 MPa at 0.76 us on 12^3, ~2 MPa on 24^3), its Gaussian is
+not truncated (``max_stencil`` 3 sigma up to R = max(up, down) dx: a cut kernel made its own field 1.34 x the
+correction's on 24^3), and the way back gives the pocket's cells the nucleus' smoothed flow
+(``conversion.down_velocity`` 'region', the default now: the old rule left the centre of a smeared pocket moving
+outward, p -> 0 there for 13 ns).  Measured: the nucleus after the way back 11.9 -> 9.9 % (12^3) and 25.9 -> 9.9 %
+(24^3) off its restarted ODE, R_eq_error_max 63 -> 55 % and 64.5 -> 47 %; what is left sits at the collapse
+minimum (a 1.4 ns shift) and in a near field ~0.8 MPa deeper than the model's in the fast collapse (not located).
 """
+import math
+
 from gpucav.cases import apply_overrides
 from gpucav.config import Case, DriveKind, DrivingPressure, LiquidConfig, OutputConfig, TimeConfig
 from gpucav.fluid.options import (AxisConfig, Boundary, BoundaryConfig, FluidConfig, Geometry, InitialConfig,
@@ -63,9 +75,14 @@ def make_case(dx: float = 3.5e-6, cells: int = 12, R0: float = 3.2e-6, p0: float
                                   x_hi=Boundary.FAR_FIELD, y_hi=Boundary.FAR_FIELD, z_hi=Boundary.FAR_FIELD,
                                   far_field_origin=(0.0, 0.0, 0.0)),
         initial=InitialConfig(background=RegionState(0, float(p0))), probes=ProbeConfig(points=(probe,)))
+    # the nucleus' Gaussian (sigma = kernel_width max(dx, R)) whole to 3 sigma up to R = max(up, down) dx, the
+    # largest it has as a nucleus: a truncated kernel makes its own sampled field larger than the self-correction's
+    # 1 / (sigma sqrt(pi)) (1.34 x at sigma = 4.5 dx cut at 6 cells, the default cap)
+    stencil = max(6, math.ceil(3.0 * float(kernel_width) * max(float(up), float(down), 1.0)) + 1)
     nuclei = NucleiConfig(
         bubbles=(Nucleus(position=(0.0, 0.0, 0.0), R0=float(R0), equilibrium_pressure=float(p0)),),
         move=False, gravity=(0.0, 0.0, 0.0), reference_ode=True, kernel_width=float(kernel_width),
+        max_stencil=stencil, self_correction_width_rate=True,
         include_vapor=False, include_surface_tension=False, include_viscosity=False,
         conversion=ConversionConfig(up_radius=float(up), down_radius=float(down)))
     case = Case(name="nuclei_conversion", description=DESCRIPTION,

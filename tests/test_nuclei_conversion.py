@@ -94,8 +94,10 @@ def test_case_nuclei_conversion_cycle(case_summary):
 
 @pytest.mark.xfail(strict=True, reason="issue 12's 5 % on R_eq across both conversions is not met on the CPU grid: the "
                    "resolved phase spans 1 .. 2.3 cells and lags the ODE into the collapse (see cases/nuclei_conversion.py); "
-                   "R_eq_error_max 63 % with relaxation_energy 'relaxed_mass' (147 % with 'frozen', whose gas heating "
-                   "is gone: docs/notes/relax-entropy.md), at the ODE's collapse minimum")
+                   "R_eq_error_max 55 % with relaxation_energy 'relaxed_mass' (147 % with 'frozen', whose gas heating "
+                   "is gone: docs/notes/relax-entropy.md), at the ODE's collapse minimum; the nucleus after the way "
+                   "back 9.9 % off its restarted ODE (docs/notes/issue12-after-down.md); normalised by R_max still "
+                   "13.5 %")
 @pytest.mark.slow
 def test_case_nuclei_conversion_within_five_percent(case_summary):
     assert case_summary["R_eq_error_max"] < 0.05
@@ -245,3 +247,62 @@ def test_cloud_keeps_its_gas_mass():
     sim.advance(12 * 4.0e-10)
     assert conv.counts["up"] == 3 and conv.counts["down"] == 0
     assert abs(conv.total_gas_mass() / m0 - 1) < 1e-9
+
+
+def test_down_velocity_option_is_validated():
+    """nuclei.conversion.down_velocity: 'region' (default) or 'shifted'; anything else is refused by name."""
+    assert ConversionConfig().down_velocity == "region" and not ConversionConfig(down_velocity="shifted").problems()
+    assert any("down_velocity: must be one of region, shifted, got 'sharp'" in p
+               for p in ConversionConfig(down_velocity="sharp").problems())
+
+
+@pytest.mark.parametrize("mode", ["region", "shifted"])
+def test_down_velocity_inside_a_smeared_pocket(mode):
+    """The way back's liquid velocity in the pocket's cells.  A pocket at the corner of an octant (R = 1.5 dx)
+    collapses at R' = -20 m/s, but its cells move with half the homologous R' r / R only (a smeared mixture pocket
+    of nuclei_conversion moved with 0.5 .. 0.7 of it, measured on 12^3).  'region': every cell of the pocket's
+    region gets the pocket's mean velocity (0 at the corner) plus the nucleus' smoothed source flow, which points
+    inward everywhere for a collapsing nucleus: equal to pockets.smoothed_field to 1e-12 m/s, and no cell moves
+    outward.  'shifted' (the former rule) takes the whole homologous flow off the half one: the cells inside R
+    then move outward (> +1 m/s here; +4.5 .. +6.8 m/s on 12^3 before, where the centre fell into tension)."""
+    from gpucav.nuclei import pockets as pk  # noqa: PLC0415
+
+    R, Rd = 1.5 * DX, -20.0
+    sim, conv = make_sim([((0.0, 0.0, 0.0), R)], conversion=ConversionConfig(down_velocity=mode))
+    set_rates(sim, 5.0)
+    t = sim.fluid.state.t
+    assert conv._convert_up(0, t, 0)
+    pkt = conv.pockets[0]
+    fs = sim.fluid.solver
+    q = fs.grid.interior(sim.fluid.state.q.numpy()).astype(np.float64)
+    geo = pk.BoxGeometry(pk.Box((0, 0, 0), (10, 10, 10)), (0.0, 0.0, 0.0), (DX,) * 3)
+    r = np.linalg.norm(geo.x, axis=-1)
+    rho = q[2:4].sum(axis=0)
+    u_half = 0.5 * Rd * np.minimum(r / R, (R / np.maximum(r, 1e-30)) ** 2)  # half the sharp field, inside and out
+    for d in range(3):
+        q[6 + d] = rho * u_half * geo.x[..., d] / np.maximum(r, 1e-30)
+    h = fs.grid.halos
+    full = sim.fluid.state.q.numpy()
+    full[:, h[2]:h[2] + 10, h[1]:h[1] + 10, h[0]:h[0] + 10] = q
+    sim.fluid.state.q.assign(full)
+    fs.update_primitives(sim.fluid.state.q, t)
+    meas = conv._measure(pkt, t, 0)
+    conv._convert_down(pkt, meas, 4 * math.pi * R * R * Rd, 8 * math.pi * R * Rd * Rd, t, 0)
+    fs.update_primitives(sim.fluid.state.q, t)
+    b = meas["box"]
+    w = fs.grid.interior(fs.w.numpy()).astype(np.float64)[:, b.lo[2]:b.hi[2], b.lo[1]:b.hi[1], b.lo[0]:b.hi[0]]
+    x = meas["geo"].x
+    rr = np.linalg.norm(x, axis=-1)
+    ur = (np.moveaxis(w[4:7], 0, -1) * x).sum(axis=-1) / rr
+    reg = meas["region"]
+    s = sim.nuclei.solver
+    Rn, Rdn, Rddn = (float(getattr(s, k).numpy()[0]) for k in ("R", "Rd", "Rdd"))
+    sig, sig_dot = conv._sigma(Rn, Rdn)
+    images = pk.image_centres(np.zeros(3), conv.ginfo.sides, conv.ginfo.lo, conv.ginfo.hi, conv._reach(Rn, sig),
+                              meas["onplane"])
+    _, us = pk.radial_sum(meas["geo"], images, lambda r_: pk.smoothed_field(r_, Rn, Rdn, Rddn, sig, sig_dot, 1000.0))
+    us_r = (us * x).sum(axis=-1) / rr
+    if mode == "region":
+        assert np.max(np.abs(ur[reg] - us_r[reg])) < 1e-12 and ur[reg].max() <= 0.0
+    else:
+        assert ur[reg & (rr < R)].max() > 1.0

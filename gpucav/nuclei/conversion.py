@@ -38,7 +38,9 @@ below down_radius dx_ref (equivalent radius) or which has at most down_cells cel
   (normal components on those planes zero), R' and R'' from the volume history (R'' from a least-squares fit of
   the liquid pressure around it, p = p_inf + B / r, when there are enough liquid cells).
 * the liquid fills the gas' volume; the sharp near field is replaced by the smoothed one (the reverse of up),
-  inside the former pocket the smoothed pressure about the fitted p_inf; the same lambda keeps the liquid mass.
+  inside the former pocket (its region) the smoothed pressure about the fitted p_inf and (``down_velocity``
+  'region', default) the pocket's mean velocity plus the smoothed source flow: the mixture of a smeared pocket
+  does not move with the homologous R' r / R that 'shifted' takes off there; the same lambda keeps the liquid mass.
 
 Regimes: void fraction near 1 -- nuclei in dense clusters convert on the void-fraction test before the source
 form's (1 - alpha) gets small (alpha is clipped at nuclei.alpha_max in the sources anyway), the resolved model
@@ -498,8 +500,11 @@ class Conversion:
         if omega > om[0]:
             self.solver.omega.assign(np.array([omega]))
         dp, du = pk.radial_sum(geo, images, lambda r: pk.near_field_difference(r, R, Rd, Rdd, sig, sig_dot, rho_l))
-        ps, _ = pk.radial_sum(geo, images, lambda r: (pk.smoothed_field(r, R, Rd, Rdd, sig, sig_dot, rho_l)[0], 0 * r))
+        ps, us = pk.radial_sum(geo, images, lambda r: pk.smoothed_field(r, R, Rd, Rdd, sig, sig_dot, rho_l))
         p_new = np.where(region, p_inf + ps, p_old - dp)
+        u_new = u_old - du  # 'shifted': the sharp field off, the smoothed one on, everywhere
+        if self.cfg.down_velocity == "region":  # the pocket's cells: its mean velocity + the smoothed source flow
+            u_new = np.where(region[..., None], vel + us, u_new)
         liq_alpha = sum(alpha[l] for l in self.liq)
         alpha_new = alpha.copy()
         for l in self.liq:
@@ -507,7 +512,7 @@ class Conversion:
         alpha_new[g] = alpha[g] - ex
         keep = (1.0 - a_old) / (1.0 - a_new)
         qn, lam = self._rebuild(qb, wb, alpha_new, mass[g] * (1.0 - frac) * keep, rhoe[g] * (1.0 - frac) * keep,
-                                p_new, u_old - du, a_old, a_new, geo.vol)
+                                p_new, u_new, a_old, a_new, geo.vol)
         self._check_box(qn, f"down-conversion of the pocket of nucleus {pkt.ident} at {cen.tolist()}, box {box}", t, step)
         self._scatter(qn, box)
         dm_gas = share * m - float((qb[N + g] * (1.0 - a_old) * geo.vol - qn[N + g] * (1.0 - a_new) * geo.vol).sum())

@@ -7,6 +7,9 @@ from dataclasses import dataclass
 from ..schema import in_range, positive
 
 
+DOWN_VELOCITIES = ("region", "shifted")
+
+
 @dataclass(frozen=True)
 class ConversionConfig:
     """Nucleus <-> resolved gas pocket.  Lengths in units of the cell size dx_ref = (dx dy dz)^(1/3)."""
@@ -31,6 +34,13 @@ class ConversionConfig:
     # steps between scans of the whole grid for gas pockets nobody tracks (initial bubbles, fragments); 0: never.
     # A scan copies the gas fraction of the grid to the host (cost ~ a primitive copy) [-]
     scan_every: int = 0
+    # down: the liquid velocity put where the pocket was.  'region' (default): in the pocket's region (the cells
+    # whose pressure becomes p_inf + the smoothed field) the pocket's mean velocity plus the smoothed source flow
+    # of the nucleus, outside it the grid's velocity minus (sharp - smoothed) field.  'shifted' (before session 9):
+    # minus (sharp - smoothed) everywhere, which inside R takes off the homologous gas flow R' r / R that a smeared
+    # mixture pocket does not have (its centre cells then moved outward at +4.5 .. +6.8 m/s while the nucleus
+    # collapses: tension, p -> 0 there, on 12^3; docs/notes/issue12-after-down.md)
+    down_velocity: str = "region"
     sub_samples: int = 8  # sub-samples per axis of a cell cut by the sphere, for its gas fraction [-]
     spare_slots: int = 16  # nucleus slots kept for pockets that no nucleus made (scans) [-]
 
@@ -41,6 +51,8 @@ class ConversionConfig:
         p += in_range(self.alpha_cut, "alpha_cut", 1e-12, 0.5) + in_range(self.margin, "margin", 0, 8)
         p += in_range(self.check_every, "check_every", 1, 10**6) + in_range(self.scan_every, "scan_every", 0, 10**9)
         p += in_range(self.sub_samples, "sub_samples", 1, 32) + in_range(self.spare_slots, "spare_slots", 0, 10**7)
+        if self.down_velocity not in DOWN_VELOCITIES:
+            p.append(f"down_velocity: must be one of {', '.join(DOWN_VELOCITIES)}, got {self.down_velocity!r}")
         if self.gas_material < -1:
             p.append(f"gas_material: must be -1 (first ideal gas) or a material index, got {self.gas_material}")
         return p
