@@ -8,7 +8,7 @@ real grid and initial primitives (plus a random velocity):
 * ``new``: the solver's kernels (kernels/fluid/viscous.py: flat arrays, selects for the side rules, only the
   stress's own entries; 2026-12-25, visc-fast);
 * ``new_rNN``: the same with add_viscous_divergence built with at most NN registers a thread (``--max-registers``;
-  default 48: 5 blocks of 256 per SM instead of 4 at its natural 64, for 72 bytes of spill on sm_90).
+  default 48: 5 blocks of 256 per SM instead of 4 at its natural 64, for 64 bytes of spill on sm_90).
 
     python tools/visc_kernel_bench.py CASE [--param name=value ...] [--set a.b=value ...] [--reps 20]
                                       [--device cuda] [--max-registers 48 ...] [--only legacy,stored,new]

@@ -35,10 +35,11 @@ all 6 tangential entries of a face were formed where 4 are used.  Now:
 * the side rules are selects, not branches: a physical side takes the cell's own gradient, a periodic side the
   image's (an index shift), an MPI side the ghost's, which ``viscous_halo_gradients`` stored before;
 * the axis, the face side and the component are compile-time constants (``wp.static``) everywhere;
-* each face's stress is added to the accumulator as soon as it is evaluated.
+* each face's stress is added to the accumulator as soon as it is evaluated;
+* every flat index goes through ``nonneg`` (Warp's negative-index wrap dropped).
 
 sm_90 (tools/visc_cubin_report.py), float32, 1 material, 3D: 64 registers (4 blocks per SM), 0 bytes of local
-memory, 2008 instructions, 78 global loads; viscous_cell_gradients 32 registers, 30 loads.
+memory, 1856 instructions, 78 global loads; viscous_cell_gradients 32 registers, 30 loads.
 
 Every stored or accumulated value still comes from the same floating-point operations in the same order, so
 CPU results are bitwise the same as the former kernels (tests/test_fluid_viscous_gradients.py against
@@ -60,10 +61,17 @@ def build(real, ns, max_registers=None) -> None:
     options = {} if max_registers is None else {"cuda_max_registers": int(max_registers)}
 
     @wp.func
+    def nonneg(x: int):
+        """x, which is never negative here: saying so (a max with 0, one instruction) lets nvcc drop the
+        negative-index wrap Warp puts on every array read (three instructions; 1856 instead of 2008 SASS
+        instructions in add_viscous_divergence on sm_90, float32 3D)."""
+        return wp.max(x, 0)
+
+    @wp.func
     def cell_mu(w: Vec, visc: Vec, cell: int, plane: int):
         mu = real(0.0)
         for m in range(NM):
-            mu = mu + w[m * plane + cell] * visc[m]
+            mu = mu + w[nonneg(m * plane + cell)] * visc[m]
         return mu
 
     @wp.func
@@ -78,7 +86,7 @@ def build(real, ns, max_registers=None) -> None:
     @wp.func
     def central_difference(w: Vec, row: int, s: int, span: real):
         """(w[cell + s] - w[cell - s]) / span, row = v plane + cell (the former tangential_gradient)."""
-        return (w[row + s] - w[row - s]) / span
+        return (w[nonneg(row + s)] - w[nonneg(row - s)]) / span
 
     @wp.kernel(module=ns.module, enable_backward=False)
     def viscous_cell_gradients(w: Vec, xf: Vec, yf: Vec, zf: Vec, hx: int, hy: int, hz: int, sy: int, sz: int,
@@ -102,7 +110,7 @@ def build(real, ns, max_registers=None) -> None:
             for b in range(DIM):
                 out[c * DIM + b] = central_difference(w, (UROW + c) * plane + cell, stride[b], span[b])
         for r in range(DIM * DIM):
-            g[r * plane + cell] = out[r]
+            g[nonneg(r * plane + cell)] = out[r]
 
     @wp.kernel(module=ns.module, enable_backward=False)
     def viscous_halo_gradients(w: Vec, xf: Vec, yf: Vec, zf: Vec, axis: int, ghost: int, hx: int, hy: int, hz: int,
@@ -133,7 +141,7 @@ def build(real, ns, max_registers=None) -> None:
                 row = c * DIM + b  # (named before the branch: see add_viscous_divergence)
                 vrow = (UROW + c) * plane + cell
                 if b != axis:
-                    g[row * plane + cell] = central_difference(w, vrow, stride[b], span[b])
+                    g[nonneg(row * plane + cell)] = central_difference(w, vrow, stride[b], span[b])
 
     @wp.func
     def side_kind(open_sides: int, wrap_sides: int, bit: int):
@@ -174,13 +182,13 @@ def build(real, ns, max_registers=None) -> None:
         mu_c = cell_mu(w, visc, cell, plane)
         u_c = vec3r()
         for c in range(DIM):
-            u_c[c] = w[(UROW + c) * plane + cell]
+            u_c[c] = w[nonneg((UROW + c) * plane + cell)]
         g_c = vecgr()
         for r in range(DIM * DIM):
-            g_c[r] = g[r * plane + cell]
+            g_c[r] = g[nonneg(r * plane + cell)]
         acc = vec4r()  # rhs of rho u_0 .. rho u_{D-1}, E
         for d in range(DIM1):
-            acc[d] = rhs[(3 * n + d) * plane + cell]
+            acc[d] = rhs[nonneg((3 * n + d) * plane + cell)]
         for axis in range(DIM):
             s = stride[axis]
             ca = index[axis]
@@ -245,7 +253,7 @@ def build(real, ns, max_registers=None) -> None:
                 uf = vec3r()
                 nrm = vec3r()  # grad[c, axis]
                 for c in range(DIM):
-                    u_o = w[(UROW + c) * plane + other]
+                    u_o = w[nonneg((UROW + c) * plane + other)]
                     if wp.static(side == 0):
                         uf[c] = real(0.5) * (u_o + u_c[c])
                         nrm[c] = (u_c[c] - u_o) / dx
@@ -262,7 +270,7 @@ def build(real, ns, max_registers=None) -> None:
                                 r = wp.static(c * DIM + c)
                             else:
                                 r = wp.static(axis * DIM + c)
-                            go = g[r * plane + source]
+                            go = g[nonneg(r * plane + source)]
                             if wp.static(side == 0):
                                 mean = real(0.5) * (go + g_c[r])
                             else:
@@ -313,7 +321,7 @@ def build(real, ns, max_registers=None) -> None:
                     tt = real(2.0) * mu_c * ur / rc - real(2.0) / real(3.0) * mu_c * divc
                     acc[0] = acc[0] - tt / rc
         for d in range(DIM1):
-            rhs[(3 * n + d) * plane + cell] = acc[d]
+            rhs[nonneg((3 * n + d) * plane + cell)] = acc[d]
 
     @wp.kernel(module=ns.module, enable_backward=False)
     def max_viscous_rate(w: wp.array4d(dtype=real), visc: Vec, xf: Vec, yf: Vec, zf: Vec, hx: int, hy: int, hz: int,
