@@ -525,7 +525,7 @@ class FluidSolver:
         if self.viscous or self.source is not None:
             self.rhs
         if self.viscous:
-            self.visc_grad
+            self._visc_flat()  # visc_grad and the kernels' flat views, made outside the capture
         key = (state.q.ptr, spare.q.ptr, k, tuple(after_key))
         if cuda and graph and k > 1 and not self._graph_refused and key not in self._graphs:
             try:  # nothing runs while a graph is captured, so a refused capture leaves the state as it was
