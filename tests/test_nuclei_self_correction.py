@@ -22,11 +22,11 @@ DX = 1e-6
 RHO, C = 1000.0, 1483.0
 
 
-def corrected(R: float, Rd: float, Rdd: float, width_rate: bool) -> tuple[float, float]:
+def corrected(R: float, Rd: float, Rdd: float, width_rate: bool, device: str = "cpu") -> tuple[float, float]:
     """(pself, sigma) of one nucleus after one correction at lag 0 (the incompressible value itself)."""
     g = GridInfo((0.0, 0.0, 0.0), (16 * DX,) * 3, (16, 16, 16), (2, 2, 2), (0,) * 6)
     cfg = NucleiConfig(move=False, correction_lag=0.0, kernel_width=1.5, self_correction_width_rate=width_rate)
-    s = NucleiSolver(cfg, LiquidProps(RHO, C, 0.0, 0.0, 0.0), g, capacity=1)
+    s = NucleiSolver(cfg, LiquidProps(RHO, C, 0.0, 0.0, 0.0), g, capacity=1, device=device)
     s.add(np.array([[8 * DX] * 3]), np.array([R]), np.zeros((1, 3)), np.array([1e6]))
     h = s.host_state()
     h["Rd"][0], h["Rdd"][0] = Rd, Rdd
@@ -37,13 +37,14 @@ def corrected(R: float, Rd: float, Rdd: float, width_rate: bool) -> tuple[float,
     return float(s.pself.numpy()[0]), float(s.sigma.numpy()[0])
 
 
+@pytest.mark.parametrize("device", ["cpu", pytest.param("cuda", marks=pytest.mark.gpu)])
 @pytest.mark.parametrize("Rd,Rdd", [(-60.0, -2e9), (40.0, 5e9)])
-def test_width_rate_term_above_the_cell_size(Rd, Rdd):
+def test_width_rate_term_above_the_cell_size(Rd, Rdd, device):
     """R = 3 dx (sigma = 1.5 R): without the option rho (R^2 R'' + 2 R R'^2) / (sigma sqrt(pi)), with it
     rho (R^2 R'' + 1.5 R R'^2) / (sigma sqrt(pi)), both to 1e-14 relative of the larger term (float64 sums)."""
     R = 3 * DX
-    off, sig = corrected(R, Rd, Rdd, False)
-    on, sig_on = corrected(R, Rd, Rdd, True)
+    off, sig = corrected(R, Rd, Rdd, False, device)
+    on, sig_on = corrected(R, Rd, Rdd, True, device)
     assert sig == sig_on == pytest.approx(1.5 * R, rel=1e-14)
     k = RHO / (sig * math.sqrt(math.pi))
     scale = k * max(abs(R * R * Rdd), 2 * R * Rd * Rd)

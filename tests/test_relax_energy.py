@@ -188,3 +188,31 @@ def test_float32_shock_tube_relaxation_converges_everywhere(mode):
     summary, _ = run_small("shock_tube_water_air", dict(g["overrides"], precision="float32",
                                                          **{"fluid.relaxation_energy": mode}), g["params"], device="cpu")
     assert summary["fluid_relax_not_converged_count"]["value"] == 0.0
+
+
+@pytest.mark.gpu
+@pytest.mark.parametrize("mode", ["mean_pressure", "relaxed", "relaxed_mass"])
+def test_relaxation_modes_on_cuda_match_the_cpu(mode):
+    """The non-default relaxation builds compiled for CUDA: the CI-sized float64 shock_tube_water_air run on the
+    GPU against the same run on the CPU.  Every summary value within 1e-8 relative (float64; the two backends may
+    contract multiply-adds differently, which moves a converged Newton's result by round-off only) and no cell
+    left unconverged."""
+    import json
+    import sys
+    from pathlib import Path
+
+    root = Path(__file__).resolve().parents[1]
+    sys.path.insert(0, str(root / "tools"))
+    from regolden import run_small
+
+    g = json.loads((root / "tests" / "golden" / "shock_tube_water_air.json").read_text())
+    over = dict(g["overrides"], **{"fluid.relaxation_energy": mode})
+    cpu, _ = run_small("shock_tube_water_air", over, g["params"], device="cpu")
+    gpu, _ = run_small("shock_tube_water_air", over, g["params"], device="cuda")
+    assert gpu["fluid_relax_not_converged_count"]["value"] == 0.0
+    for k, v in cpu.items():
+        a, b = v["value"], gpu[k]["value"]
+        if a is None or b is None:
+            assert a is b, k
+        else:
+            assert abs(a - b) <= 1e-8 * max(abs(a), abs(b), 1e-30), (k, a, b)

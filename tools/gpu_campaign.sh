@@ -156,6 +156,17 @@ R)  # the cavitating jet at the submerged-jet resolution (issue 14): 24 cells/D,
   WL=${WL:-500}
   TAIL=12 step fig13_3d24 $((WL + 60)) $G run fig13_cavitating_jet --device cuda --no-progress --set output.vtk_frames=0 --out /tmp/runs/fig13_3d24 --wall-limit "$WL" --param dim3=true --param cells_per_d=24 --param half_width=4 --param host_density=3e12 --param sigma=0.3 --param t_flow=20 --param rms_after=10 --param events_after=13 --param precision=float32 ${RESTART13:+--restart "$RESTART13"}
   ;;
+S)  # session 10 first: session 9's kernels on CUDA. The viscous rewrite (0a109af..a2ca70e: flat views, 64 registers)
+    # timed against the per-axis and the stored-gradient kernels on one card, the jet's kernel profile, then the
+    # relaxation modes, the self-correction width-rate branch and the conversion cases compiled and tested on CUDA
+  JET08="--param dim3=true --param cells_per_d=24 --param half_width=8 --param wall_stretch=2.2 --param precision=float32"
+  TAIL=16 step visc_bench 240 python3 tools/visc_kernel_bench.py fig08_submerged_jet $JET08 --reps 20
+  TAIL=22 step kprof08 150 python3 tools/kernel_profile.py fig08_submerged_jet $JET08
+  TAIL=12 step cuda_relax 200 $PTALL tests/test_relax_energy.py tests/test_nuclei_self_correction.py tests/test_nuclei_conversion.py tests/test_nuclei_coupled.py
+  ;;
+S2)  # after S, if the budget allows: issue 12's 48^3 conversion diagnosis on CUDA (the case's options as on the CPU)
+  TAIL=20 step conv48 500 python3 tools/conversion_diagnosis.py /tmp/runs/conv48 --device cuda --param dx=0.875e-6 --param cells=48 --param up=3 --param down=3
+  ;;
 T)  # issue 13: the 3D jet at 24 cells/D with the liquid's sound speed lowered to 500 m/s (Mach 0.2; r-z check in
     # the README), to 45 D/V0 with statistics after 36, wall probes at r = 0..7 D; ~43k steps, three calls of
     # WL ~500 s chained by RESTART08C=/tmp/runs/fig08_3d_c500/checkpoints/wall_limit.h5 (exit code 4: continue)
