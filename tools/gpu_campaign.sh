@@ -177,6 +177,6 @@ T)  # issue 13: the 3D jet at 24 cells/D with the liquid's sound speed lowered t
   ;;
 esac
 # every log and run summary in one file (the device returns at most 8 files)
-(cd /tmp && tar -czf "$OUT/camp_${1:-A}.tgz" $(cd /tmp; ls -d runs/*/summary.json runs/*/case.json runs/fig07_study/*.json runs/fig07_study/wall_load_512.h5 runs/*/*.png runs/fig08_3d/series.h5 runs/fig08_3d_c500/series.h5 runs/fig13_3d/series.h5 runs/fig13_3d/wall_events.h5 runs/fig13_3d24/series.h5 runs/fig13_3d24/wall_events.h5 2>/dev/null) -C "$OUT" $(cd "$OUT"; ls *.log *.json 2>/dev/null)) 2>/dev/null
+(cd /tmp && tar -czf "$OUT/camp_${1:-A}.tgz" $(cd /tmp; ls -d runs/*/summary.json runs/*/headline.json runs/*/case.json runs/fig07_study/*.json runs/fig07_study/wall_load_512.h5 runs/*/*.png runs/fig08_3d/series.h5 runs/fig08_3d_c500/series.h5 runs/fig13_3d/series.h5 runs/fig13_3d/wall_events.h5 runs/fig13_3d24/series.h5 runs/fig13_3d24/wall_events.h5 2>/dev/null) -C "$OUT" $(cd "$OUT"; ls *.log *.json 2>/dev/null)) 2>/dev/null
 echo "campaign ${1:-A} done in $(( $(date +%s) - T0 )) s"
 exit 0
