@@ -69,9 +69,13 @@ class Events:
     def resume_after(self, t: float, tol: float) -> list[str]:
         """Point every counter at its first event later than ``t`` + ``tol`` (a restart at time ``t``: every
         event up to it belongs to the run that wrote the checkpoint).  With the checkpoint's own schedule the
-        counters do not move; after a change of ``t_end`` (a restart-free field) the events are spaced anew and
-        the ones the new schedule puts before ``t`` are skipped, not fired together at ``t``.  Returns the kinds
-        whose counter moved."""
+        counters do not move (but for that of a periodic checkpoint, written before its own counter moved on: it
+        is not written again at ``t``); after a change of ``t_end`` (a restart-free field) the events are spaced anew and
+        the ones the new schedule puts before ``t`` are skipped, not fired together at ``t``.  VTK frames and
+        checkpoints are files named by their index (a restart into the same folder continues the numbering), so
+        their counters only move forward: after a longer ``t_end`` they keep their next index, whose time under
+        the new schedule may leave a gap after ``t``, rather than overwrite the earlier frames and checkpoints
+        (review-s9).  Returns the kinds whose counter moved."""
         moved = []
         for kind, attr, first, last in (("sample", "next_sample", 0, self.samples - 1),
                                         ("vtk", "next_vtk", 0, self.vtk_frames - 1),
@@ -79,6 +83,8 @@ class Events:
             k = first
             while k <= last and self.time_of(kind, k) <= t + tol:
                 k += 1
+            if kind != "sample":
+                k = max(k, getattr(self, attr))
             if k != getattr(self, attr):
                 moved.append(kind)
                 setattr(self, attr, k)
@@ -273,9 +279,9 @@ class Simulation:
         self.events.next_sample, self.events.next_vtk, self.events.next_checkpoint = (
             int(x) for x in state["sim/events"])
         moved = self.events.resume_after(self.t, 1e-12 * max(self.case.time.t_end, 1e-30))
-        if moved:  # t_end changed on restart: the output schedule is respaced from here on
-            log.info("restart at t = %.6e s with a new t_end: %s counters respaced (no burst of events at the "
-                     "restart time)", self.t, ", ".join(moved))
+        if moved:  # a changed t_end (or the counter of the periodic checkpoint this restart comes from)
+            log.info("restart at t = %.6e s: %s counters moved to the schedule's first events after it (no burst "
+                     "of events at the restart time)", self.t, ", ".join(moved))
         self.series = {k[len("series/"):]: list(np.asarray(v).tolist()) for k, v in state.items()
                        if k.startswith("series/")}
         for m in self.modules:
