@@ -9,6 +9,8 @@ from __future__ import annotations
 
 import re
 
+import pytest
+
 from gpucav.cli import main
 from gpucav.simulation import Events
 
@@ -38,6 +40,7 @@ def test_restart_with_a_longer_t_end_keeps_the_earlier_vtk_frames(tmp_path):
     """sod, t_end 0.02 with 5 frames (every 0.005); the first segment stops at t = 0.01 (restart from its
     ckpt_0002, copied aside), the second runs into the same folder to t_end 0.08: the first segment's frame files
     stay byte for byte, and the .pvd lists times that only increase."""
+    pytest.importorskip("pyvista")  # VTK output (the GPU machine has none)
     args = ["run", "sod", "--device", "cpu", "--no-progress", "--set", "output.samples=3", "--set", "output.plots=false",
             "--set", "output.checkpoints=3", "--set", "output.vtk_frames=5", "--set", "time.t_end=0.02"]
     out = tmp_path / "run"
