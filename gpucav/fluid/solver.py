@@ -336,8 +336,8 @@ class FluidSolver:
         g, real = self.grid, self.real
         dims = list(g.interior_shape)
         dims[2 - ax] += 1
-        wp.launch(self.ks.compute_face_flux, dim=tuple(dims), device=self.device,
-                  inputs=[self.w, self.mat, self.slope_weights[ax], ax, *g.halos, self.limiter, self.riemann,
+        wp.launch(self.ks.compute_face_flux[ax], dim=tuple(dims), device=self.device,  # one kernel per axis
+                  inputs=[self.w, self.mat, self.slope_weights[ax], *g.halos, self.limiter, self.riemann,
                           self.low_mach, real(self.thinc_beta)],
                   outputs=[out])
 

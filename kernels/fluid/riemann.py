@@ -44,6 +44,12 @@ def build(real, ns) -> None:
     ns.vecF, ns.vecP, ns.vecM, ns.NV, ns.NP, ns.NF = vecF, vecP, vecM, NV, NP, NF
 
     @wp.func
+    def nonneg(x: int):
+        """x, which is never negative here (every stencil index is >= halo - 2 = 0): saying so (a max with 0)
+        lets nvcc drop the negative-index wrap Warp puts on each index of every array access."""
+        return wp.max(x, 0)
+
+    @wp.func
     def limited_slope(a: real, b: real, wa: real, wb: real, lim: int):
         """Limited slope times the cell width from the backward and forward differences a, b and their
         centre-distance weights wa = dx / d_-, wb = dx / d_+ (1 on a uniform axis)."""
@@ -121,11 +127,20 @@ def build(real, ns) -> None:
         s1 = vecP()
         s2 = vecP()
         s3 = vecP()
+        k0 = nonneg(k - 2 * dk)
+        j0 = nonneg(j - 2 * dj)
+        i0 = nonneg(i - 2 * di)
+        k1 = nonneg(k - dk)
+        j1 = nonneg(j - dj)
+        i1 = nonneg(i - di)
+        k2 = nonneg(k)
+        j2 = nonneg(j)
+        i2 = nonneg(i)
         for v in range(NP):
-            s0[v] = w[v, k - 2 * dk, j - 2 * dj, i - 2 * di]
-            s1[v] = w[v, k - dk, j - dj, i - di]
-            s2[v] = w[v, k, j, i]
-            s3[v] = w[v, k + dk, j + dj, i + di]
+            s0[v] = w[v, k0, j0, i0]
+            s1[v] = w[v, k1, j1, i1]
+            s2[v] = w[v, k2, j2, i2]
+            s3[v] = w[v, k2 + dk, j2 + dj, i2 + di]
         # limited reconstruction (THINC for the volume fractions where on)
         L = vecP()
         R = vecP()
@@ -302,27 +317,38 @@ def build(real, ns) -> None:
             f[NV] = hll(unl, unr, real(1.0), real(1.0), sl, sr)
         return f
 
-    @wp.kernel(module=ns.module, enable_backward=False)
-    def compute_face_flux(w: Arr, mat: Mat, sw: Vec, axis: int, hx: int, hy: int, hz: int,
-                          limiter: int, riemann: int, low_mach: int, beta: real, flux: Arr):
-        """flux[v, face] for every conserved v and flux[NV, face] = face velocity u_f, faces normal to ``axis``
-        (sw: that axis's slope weights).
+    def face_flux_kernel(AX: int):
+        """compute_face_flux for faces normal to axis AX, a compile-time constant (the stencil offsets, the
+        face normal and the normal-momentum row fold: 2360 instead of 2528 SASS instructions on sm_90, float32,
+        1 material, 3D, with nonneg; tools/fluid_cubin_report.py)."""
+        DI = 1 if AX == 0 else 0
+        DJ = 1 if AX == 1 else 0
+        DK = 1 if AX == 2 else 0
 
-        The face indexed (i,j,k) separates cells (i,j,k) - e_axis and (i,j,k).
-        """
-        kk, jj, ii = wp.tid()
-        i = ii + hx
-        j = jj + hy
-        k = kk + hz
-        di, dj, dk = axis_offsets(axis)
-        c = i
-        if axis == 1:
-            c = j
-        elif axis == 2:
-            c = k
-        f = face_flux(w, mat, sw, c, axis, i, j, k, di, dj, dk, limiter, riemann, low_mach, beta)
-        for v in range(NF):
-            flux[v, k, j, i] = f[v]
+        @wp.kernel(module=ns.module, enable_backward=False, name=f"compute_face_flux_{'xyz'[AX]}")
+        def compute_face_flux(w: Arr, mat: Mat, sw: Vec, hx: int, hy: int, hz: int,
+                              limiter: int, riemann: int, low_mach: int, beta: real, flux: Arr):
+            """flux[v, face] for every conserved v and flux[NV, face] = face velocity u_f, faces normal to
+            axis AX (sw: that axis's slope weights).
+
+            The face indexed (i,j,k) separates cells (i,j,k) - e_AX and (i,j,k).
+            """
+            kk, jj, ii = wp.tid()
+            i = ii + hx
+            j = jj + hy
+            k = kk + hz
+            c = i
+            if wp.static(AX == 1):
+                c = j
+            if wp.static(AX == 2):
+                c = k
+            f = face_flux(w, mat, sw, c, wp.static(AX), i, j, k, wp.static(DI), wp.static(DJ), wp.static(DK),
+                          limiter, riemann, low_mach, beta)
+            for v in range(NF):
+                flux[v, nonneg(k), nonneg(j), nonneg(i)] = f[v]
+
+        return compute_face_flux
+
 
     @wp.kernel(module=ns.module, enable_backward=False)
     def accumulate_wall_face_loads(w: Arr, mat: Mat, sw: Vec, axis: int, face: int, hx: int, hy: int, hz: int,
@@ -355,4 +381,5 @@ def build(real, ns) -> None:
 
     ns.accumulate_wall_face_loads = accumulate_wall_face_loads
     ns.thinc_face, ns.limited_slope, ns.hll = thinc_face, limited_slope, hll
-    ns.compute_face_flux, ns.face_flux = compute_face_flux, face_flux
+    ns.face_flux = face_flux
+    ns.compute_face_flux = tuple(face_flux_kernel(a) for a in range(D))  # one kernel per axis
