@@ -161,6 +161,8 @@ S)  # session 10 first: session 9's kernels on CUDA. The viscous rewrite (0a109a
     # relaxation modes, the self-correction width-rate branch and the conversion cases compiled and tested on CUDA
   JET08="--param dim3=true --param cells_per_d=24 --param half_width=8 --param wall_stretch=2.2 --param precision=float32"
   TAIL=16 step visc_bench 240 python3 tools/visc_kernel_bench.py fig08_submerged_jet $JET08 --reps 20
+  TAIL=12 step flux_bench 150 python3 tools/flux_kernel_bench.py fig08_submerged_jet $JET08 --device cuda --reps 20
+  TAIL=12 step flux_bench256 150 python3 tools/flux_kernel_bench.py rayleigh_collapse_compressible_3d --set fluid.axes.0.cells=256 --set fluid.axes.1.cells=256 --set fluid.axes.2.cells=256 --set precision=float32 --device cuda --reps 20
   TAIL=22 step kprof08 150 python3 tools/kernel_profile.py fig08_submerged_jet $JET08
   TAIL=12 step cuda_relax 200 $PTALL tests/test_relax_energy.py tests/test_nuclei_self_correction.py tests/test_nuclei_conversion.py tests/test_nuclei_coupled.py
   ;;
