@@ -28,7 +28,7 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-from kernel_profile import case_arguments, quiet_simulation  # noqa: E402
+from kernel_profile import case_arguments, quiet_simulation, run_all, time_launches  # noqa: E402
 
 
 def main(argv=None) -> int:
@@ -80,44 +80,24 @@ def main(argv=None) -> int:
     cuda = wp.get_device(sv.device).is_cuda
 
     def timed(fn) -> float:
-        for _ in range(3):
-            fn()
-        wp.synchronize()
-        if cuda:
-            e0, e1 = wp.Event(sv.device, enable_timing=True), wp.Event(sv.device, enable_timing=True)
-            wp.record_event(e0)
-            for _ in range(a.reps):
-                fn()
-            wp.record_event(e1)
-            wp.synchronize()
-            return wp.get_event_elapsed_time(e0, e1) / a.reps
-        t0 = time.perf_counter()
-        for _ in range(a.reps):
-            fn()
-        wp.synchronize()
-        return 1e3 * (time.perf_counter() - t0) / a.reps
+        return time_launches(fn, a.reps, sv.device)
 
-    def all_axes(ks):
-        def run():
-            for fn in ks.values():
-                fn()
-        return run
 
     t0 = time.perf_counter()
     for ks in kernels.values():  # compile (first launch) outside the timings
-        all_axes(ks)()
+        run_all(ks)()
     wp.synchronize()
     print(f"built and ran each version once in {time.perf_counter() - t0:.1f} s", flush=True)
     rounds = []
     for n in range(2):
         t = {}
         for name, ks in kernels.items():
-            t[name] = {"all axes": timed(all_axes(ks)), **{k: timed(fn) for k, fn in ks.items()}}
+            t[name] = {"all axes": timed(run_all(ks)), **{k: timed(fn) for k, fn in ks.items()}}
             print(f"round {n + 1} {name}: " + ", ".join(f"{k} {v:.3f}" for k, v in t[name].items()) + " ms",
                   flush=True)
         rounds.append(t)
     for ks in kernels.values():
-        all_axes(ks)()
+        run_all(ks)()
     wp.synchronize()
     print(f"{a.case} on {wp.get_device(sv.device).name}: {g.cell_count} cells, {sv.nmat} material(s), {sv.dim}D, "
           f"{real.__name__}; face fluxes of all axes, ms (round 1 / round 2; {a.reps} reps each):")

@@ -40,6 +40,37 @@ def quiet_simulation(a, device: str):
     return build_simulation(cases.build(a.case, sets, a.param), select(device))
 
 
+def time_launches(fn, reps: int, device) -> float:
+    """Mean milliseconds of one call of ``fn`` (kernel launches) after 3 warm-up calls: CUDA events on a GPU,
+    the wall clock around a final synchronize on the CPU."""
+    import warp as wp
+
+    for _ in range(3):
+        fn()
+    wp.synchronize()
+    if wp.get_device(device).is_cuda:
+        e0, e1 = wp.Event(device, enable_timing=True), wp.Event(device, enable_timing=True)
+        wp.record_event(e0)
+        for _ in range(reps):
+            fn()
+        wp.record_event(e1)
+        wp.synchronize()
+        return wp.get_event_elapsed_time(e0, e1) / reps
+    t0 = time.perf_counter()
+    for _ in range(reps):
+        fn()
+    wp.synchronize()
+    return 1e3 * (time.perf_counter() - t0) / reps
+
+
+def run_all(fns):
+    """One callable that calls each of ``fns`` (a dict of launches) in order."""
+    def run():
+        for fn in fns.values():
+            fn()
+    return run
+
+
 def main(argv=None) -> int:
     ap = case_arguments(argparse.ArgumentParser(description=__doc__.splitlines()[0]))
     ap.add_argument("--steps", type=int, default=10)

@@ -33,7 +33,7 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from kernel_profile import case_arguments, quiet_simulation  # noqa: E402  (this folder is first on sys.path)
+from kernel_profile import case_arguments, quiet_simulation, run_all, time_launches  # noqa: E402  (this folder is first on sys.path)
 
 
 def main(argv=None) -> int:
@@ -124,39 +124,19 @@ def main(argv=None) -> int:
     cuda = wp.get_device(sv.device).is_cuda
 
     def timed(fn) -> float:
-        for _ in range(3):
-            fn()
-        wp.synchronize()
-        if cuda:
-            e0, e1 = wp.Event(sv.device, enable_timing=True), wp.Event(sv.device, enable_timing=True)
-            wp.record_event(e0)
-            for _ in range(a.reps):
-                fn()
-            wp.record_event(e1)
-            wp.synchronize()
-            return wp.get_event_elapsed_time(e0, e1) / a.reps
-        t0 = time.perf_counter()
-        for _ in range(a.reps):
-            fn()
-        wp.synchronize()
-        return 1e3 * (time.perf_counter() - t0) / a.reps
+        return time_launches(fn, a.reps, sv.device)
 
-    def evaluation(kernels):
-        def run():
-            for fn in kernels.values():
-                fn()
-        return run
 
     t0 = time.perf_counter()
     for name, (_, kernels) in versions.items():  # compile (first launch) outside the timings
-        evaluation(kernels)()
+        run_all(kernels)()
     wp.synchronize()
     print(f"built and ran each version once in {time.perf_counter() - t0:.1f} s", flush=True)
     rounds = []
     for n in range(2):
         t = {}
         for name, (_, kernels) in versions.items():
-            t[name] = {"total": timed(evaluation(kernels))}
+            t[name] = {"total": timed(run_all(kernels))}
             if len(kernels) > 1:
                 for kname, fn in kernels.items():
                     t[name][kname] = timed(fn)
@@ -168,7 +148,7 @@ def main(argv=None) -> int:
     results = {}
     for name, (rhs, kernels) in versions.items():
         rhs.zero_()
-        evaluation(kernels)()
+        run_all(kernels)()
         results[name] = rhs.numpy()
     ref = results["legacy"]
     scale = float(np.abs(ref).max())
