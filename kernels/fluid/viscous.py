@@ -84,6 +84,17 @@ def build(real, ns, max_registers=None) -> None:
         return center(f, c + 1) - center(f, c - 1)
 
     @wp.func
+    def difference_spans(xf: Vec, yf: Vec, zf: Vec, i: int, j: int, k: int):
+        """The central differences' denominators of cell (k, j, i) along each axis (unused axes 0)."""
+        span = vec3r()
+        span[0] = difference_span(xf, i)
+        if wp.static(DIM > 1):
+            span[1] = difference_span(yf, j)
+        if wp.static(DIM > 2):
+            span[2] = difference_span(zf, k)
+        return span
+
+    @wp.func
     def central_difference(w: Vec, row: int, s: int, span: real):
         """(w[cell + s] - w[cell - s]) / span, row = v plane + cell (the former tangential_gradient)."""
         return (w[nonneg(row + s)] - w[nonneg(row - s)]) / span
@@ -99,12 +110,7 @@ def build(real, ns, max_registers=None) -> None:
         k = kk + hz
         cell = k * sz + j * sy + i
         stride = wp.vec3i(1, sy, sz)
-        span = vec3r()
-        span[0] = difference_span(xf, i)
-        if wp.static(DIM > 1):
-            span[1] = difference_span(yf, j)
-        if wp.static(DIM > 2):
-            span[2] = difference_span(zf, k)
+        span = difference_spans(xf, yf, zf, i, j, k)
         out = vecgr()
         for c in range(DIM):
             for b in range(DIM):
@@ -130,12 +136,7 @@ def build(real, ns, max_registers=None) -> None:
             k = ghost
         cell = k * sz + j * sy + i
         stride = wp.vec3i(1, sy, sz)
-        span = vec3r()
-        span[0] = difference_span(xf, i)
-        if wp.static(DIM > 1):
-            span[1] = difference_span(yf, j)
-        if wp.static(DIM > 2):
-            span[2] = difference_span(zf, k)
+        span = difference_spans(xf, yf, zf, i, j, k)
         for c in range(DIM):
             for b in range(DIM):
                 row = c * DIM + b  # (named before the branch: see add_viscous_divergence)
