@@ -190,16 +190,36 @@ def test_float32_shock_tube_relaxation_converges_everywhere(mode):
     assert summary["fluid_relax_not_converged_count"]["value"] == 0.0
 
 
+def _relax_reference():
+    import json
+    from pathlib import Path
+
+    return json.loads((Path(__file__).resolve().parent / "data" / "relax_modes_cpu.json").read_text())["summaries"]
+
+
+def _assert_summaries_close(ref, got, rtol):
+    assert set(ref) == set(got), sorted(set(ref) ^ set(got))
+    for k, a in ref.items():
+        b = got[k]
+        if a is None or b is None:
+            assert a is b, k
+        else:
+            assert abs(a - b) <= rtol * max(abs(a), abs(b), 1e-30), (k, a, b)
+
+
 @pytest.mark.gpu
 @pytest.mark.parametrize("mode", ["mean_pressure", "relaxed", "relaxed_mass"])
 def test_relaxation_modes_on_cuda_match_the_cpu(mode):
     """The non-default relaxation builds compiled for CUDA: the CI-sized float64 shock_tube_water_air run on the
-    GPU against the same run on the CPU.  Every summary value within 1e-8 relative (float64; the two backends may
-    contract multiply-adds differently, which moves a converged Newton's result by round-off only) and no cell
-    left unconverged."""
+    GPU against the same run on the CPU (live where Warp's CPU backend exists; the device machine's Warp has no CPU
+    compiler, so there against tests/data/relax_modes_cpu.json, which the slow test below keeps current).  Every
+    summary value within 1e-8 relative (float64; the two backends may contract multiply-adds differently, which
+    moves a converged Newton's result by round-off only) and no cell left unconverged."""
     import json
     import sys
     from pathlib import Path
+
+    import warp as wp
 
     root = Path(__file__).resolve().parents[1]
     sys.path.insert(0, str(root / "tools"))
@@ -207,12 +227,27 @@ def test_relaxation_modes_on_cuda_match_the_cpu(mode):
 
     g = json.loads((root / "tests" / "golden" / "shock_tube_water_air.json").read_text())
     over = dict(g["overrides"], **{"fluid.relaxation_energy": mode})
-    cpu, _ = run_small("shock_tube_water_air", over, g["params"], device="cpu")
+    if wp.is_cpu_available():
+        cpu = {k: v["value"] for k, v in run_small("shock_tube_water_air", over, g["params"], device="cpu")[0].items()}
+    else:
+        cpu = _relax_reference()[mode]
     gpu, _ = run_small("shock_tube_water_air", over, g["params"], device="cuda")
     assert gpu["fluid_relax_not_converged_count"]["value"] == 0.0
-    for k, v in cpu.items():
-        a, b = v["value"], gpu[k]["value"]
-        if a is None or b is None:
-            assert a is b, k
-        else:
-            assert abs(a - b) <= 1e-8 * max(abs(a), abs(b), 1e-30), (k, a, b)
+    _assert_summaries_close(cpu, {k: v["value"] for k, v in gpu.items()}, 1e-8)
+
+
+@pytest.mark.slow
+def test_relaxation_modes_reference_is_current():
+    """tests/data/relax_modes_cpu.json (the GPU check's reference where the CPU backend is missing) equals this
+    tree's CPU runs to 1e-13 relative (float64, same backend: only libm / numpy differences between hosts are
+    allowed; regenerate with tools/relax_modes_reference.py after a change that moves these runs)."""
+    import sys
+    from pathlib import Path
+
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tools"))
+    from relax_modes_reference import summaries
+
+    ref = _relax_reference()
+    now = summaries("cpu")
+    for mode in ref:
+        _assert_summaries_close(ref[mode], now[mode], 1e-13)
