@@ -142,3 +142,27 @@ def test_each_worker_sees_its_own_gpu(tmp_path):
 
 def test_grid_values_split_outside_brackets():
     assert sweep.split_values("1,2,[3,4],'a,b'") == ["1", "2", "[3,4]", "'a,b'"]
+
+
+@pytest.mark.gpu
+def test_a_sweep_on_one_gpu_runs_its_workers_on_cuda(tmp_path, monkeypatch):
+    """Issue 16's one-GPU check of the worker pool: with CUDA_VISIBLE_DEVICES = 0 two workers share the card, each
+    point runs the Warp fluid on CUDA (sod, two CFL numbers), and each point's summary equals the same point run
+    alone on CUDA (bitwise: the fluid kernels have no order-dependent float reduction; max is exact)."""
+    monkeypatch.setenv("CUDA_VISIBLE_DEVICES", "0")
+    base = ["--set", "output.plots=false", "--set", "output.vtk_frames=0", "--device", "cuda"]
+    out = tmp_path / "s"
+    assert main(["sweep", "sod", "--grid", "time.cfl=0.4,0.5", *base, "--workers", "2", "--out", str(out)]) == 0
+    rows = _rows(out / "sweep.csv")
+    assert [r["status"] for r in rows] == ["ok", "ok"]
+    for r in rows:
+        meta = json.loads((out / f"point_{int(r['point']):04d}" / "case.json").read_text())
+        assert meta["run"]["device"]["kind"] == "cuda", meta["run"]
+        one = tmp_path / f"p{r['point']}"
+        assert main(["run", "sod", *base, "--set", f"time.cfl={r['time.cfl']}", "--out", str(one),
+                     "--no-progress"]) == 0
+        single = json.loads((one / "summary.json").read_text())
+        point = json.loads((out / f"point_{int(r['point']):04d}" / "summary.json").read_text())
+        assert point == single
+    steps = [json.loads((out / f"point_{i:04d}" / "summary.json").read_text())["steps"]["value"] for i in (0, 1)]
+    assert steps[0] > steps[1]  # the larger CFL takes fewer steps: the grid value reached the run
