@@ -55,6 +55,9 @@ def _parser() -> argparse.ArgumentParser:
                    help="a parameter of the case file's make_case (repeatable), e.g. --param start=bem_handoff; "
                         "`gpucav list -v` shows them")
     r.add_argument("--restart", default=None, metavar="CHECKPOINT", help="continue from an HDF5 checkpoint")
+    r.add_argument("--init-from", default=None, metavar="CHECKPOINT",
+                   help="start from another run's checkpoint of the same geometry, possibly on another grid (a coarse "
+                        "spin-up): its fluid state interpolated onto this grid and its time t (fluid-only cases)")
     r.add_argument("--wall-limit", type=float, default=None, metavar="SECONDS",
                    help="stop between two steps after SECONDS of wall clock (counted from the first step; start-up and the "
                         "checkpoint write come on top), write checkpoints/wall_limit.h5 and "
@@ -125,6 +128,10 @@ def cmd_run(a) -> int:
         case = cases.build(a.case, overrides, a.params)
         if a.restart is not None and not Path(a.restart).is_file():
             raise ConfigError(f"--restart: no such checkpoint file: {a.restart}")
+        if a.init_from is not None and not Path(a.init_from).is_file():
+            raise ConfigError(f"--init-from: no such checkpoint file: {a.init_from}")
+        if a.init_from is not None and a.restart is not None:
+            raise ConfigError("--init-from: cannot be combined with --restart (a restart continues its own run)")
         if a.wall_limit is not None and not a.wall_limit >= 0:
             raise ConfigError(f"--wall-limit: must be a number of seconds >= 0, got {a.wall_limit}")
         device = _select_device(a.device)
@@ -132,7 +139,8 @@ def cmd_run(a) -> int:
         return _bad(_problems(e))
     out = Path(a.out) if a.out else Path("runs") / case.name
     try:
-        res = run_case(case, out, device, restart=a.restart, progress=not a.no_progress, wall_limit=a.wall_limit)
+        res = run_case(case, out, device, restart=a.restart, progress=not a.no_progress, wall_limit=a.wall_limit,
+                       init_from=a.init_from)
     except ConfigError as e:
         return _bad("; ".join(e.problems))
     except BlowUp as e:

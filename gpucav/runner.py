@@ -14,6 +14,8 @@ from pathlib import Path
 
 from . import __version__, parallel
 from .config import Case
+from .fluid import prolong
+from .grid import Grid
 from .io import atomic, h5
 from .io.vtk import PvdWriter
 from .report import cleaning_report
@@ -92,13 +94,62 @@ def check_restart_compatible(case: Case, saved: dict) -> None:
         raise ConfigError(f"restart: the checkpoint was written by a different case; fields differ: {', '.join(diff)}")
 
 
+#: modules whose state cannot start from another grid's checkpoint (--init-from): only the fluid can
+_NOT_INITIALISABLE = ("nuclei", "particles", "coating", "bem", "bubble")
+
+
+def init_source(case: Case, path: str | Path) -> prolong.SourceState:
+    """The fluid state of checkpoint ``path`` for ``case`` to start from (--init-from), after every check:
+    ConfigError naming the field when the checkpoint cannot serve (see gpucav/fluid/prolong.py)."""
+    try:
+        state, saved = h5.read_checkpoint(path)
+    except (OSError, ValueError, KeyError) as e:
+        raise ConfigError(f"--init-from: cannot read checkpoint {path}: {e}") from None
+    try:
+        src_case = Case.from_dict(saved)
+    except ConfigError as e:
+        raise ConfigError(f"--init-from: the checkpoint's case does not parse with this gpucav: {e}") from None
+    if parallel.world() is not None:
+        raise ConfigError("--init-from: not supported on several MPI ranks yet; start on one rank, then restart "
+                          "its checkpoint on several")
+    for name in _NOT_INITIALISABLE:
+        for who, c in (("the checkpoint's case", src_case), ("this case", case)):
+            if getattr(c, name, None) is not None:
+                raise ConfigError(f"--init-from: {who} has the {name} module, whose state cannot start from "
+                                  "another run's checkpoint yet (only the fluid's can)")
+    if case.fluid is None or src_case.fluid is None:
+        who = "this case" if case.fluid is None else "the checkpoint's case"
+        raise ConfigError(f"--init-from: {who} has no fluid (fluid is null)")
+    try:
+        src = prolong.source_state(state, src_case.fluid)
+    except ValueError as e:
+        raise ConfigError(f"--init-from: {path}: {e}") from None
+    dst_grid = Grid.from_axes(case.fluid.axes, case.fluid.geometry.value, halo=0)
+    prolong.check_compatible(case.fluid, src_case.fluid, src.grid, dst_grid)
+    if not src.t < case.time.t_end * (1.0 - 1e-12):
+        raise ConfigError(f"time.t_end: {case.time.t_end:.6g} s is not later than the checkpoint's time "
+                          f"{src.t:.6g} s (--init-from continues from there)")
+    after = case.fluid.probes.average_after
+    if after is not None and after < src.t:
+        log.warning("--init-from: probes.average_after = %.6g s is before the checkpoint's time %.6g s: the "
+                    "averages cover [%.6g s, t_end] only (the source grid's are not carried)", after, src.t, src.t)
+    return src
+
+
 def run_case(case: Case, out_dir: str | Path, device, *, restart: str | Path | None = None,
-             progress: bool = True, wall_limit: float | None = None) -> RunResult:
+             progress: bool = True, wall_limit: float | None = None, init_from: str | Path | None = None) -> RunResult:
     """Run ``case`` (already validated) and write every output into ``out_dir``.
 
     ``wall_limit`` [s]: stop between two steps once this much wall clock has passed, write
-    ``checkpoints/wall_limit.h5`` and raise WallLimit (restart from it to go on)."""
+    ``checkpoints/wall_limit.h5`` and raise WallLimit (restart from it to go on).
+    ``init_from``: a checkpoint of another run of this geometry, possibly on another grid (a coarse spin-up):
+    its fluid state interpolated onto this case's grid and its time t start this run (gpucav/fluid/prolong.py)."""
     state = None
+    source = None
+    if init_from is not None:
+        if restart is not None:
+            raise ConfigError("--init-from: cannot be combined with --restart (a restart continues its own run)")
+        source = init_source(case, init_from)
     writes_vtk = any(getattr(case, name, None) is not None for name in ("fluid", "bem", "nuclei", "particles", "coating"))
     if case.output.vtk_frames > 0 and writes_vtk and importlib.util.find_spec("pyvista") is None:
         raise ConfigError("output.vtk_frames: VTK output needs pyvista, which is not installed here "
@@ -115,6 +166,13 @@ def run_case(case: Case, out_dir: str | Path, device, *, restart: str | Path | N
     sim = build_simulation(case, device)
     if state is not None:
         sim.load_state_dict(state)
+    if source is not None:
+        try:
+            prolong.init_fluid(sim.fluid, source)
+        except ValueError as e:
+            raise ConfigError(f"--init-from: {init_from}: {e}") from None
+        sim.t, sim.step_count = source.t, 0
+        sim.events.resume_after(sim.t, 1e-12 * max(case.time.t_end, 1e-30))
     out.mkdir(parents=True, exist_ok=True)
     if comm is not None:  # every rank writes its checkpoint piece there
         (out / "checkpoints").mkdir(exist_ok=True)
@@ -129,6 +187,10 @@ def run_case(case: Case, out_dir: str | Path, device, *, restart: str | Path | N
     if restart is not None:
         meta["restarted_from"] = str(restart)
         meta["t_start"], meta["step_start"] = sim.t, sim.step_count
+    if source is not None:
+        meta["init_from"] = {"checkpoint": str(init_from), "t": source.t, "step": source.step,
+                             "cells": list(source.grid.cells)}
+        meta["t_start"], meta["step_start"] = sim.t, 0
     if comm is not None:
         meta["mpi_ranks"] = comm.Get_size()
     if root:
