@@ -125,7 +125,9 @@ def init_source(case: Case, path: str | Path) -> prolong.SourceState:
     except ValueError as e:
         raise ConfigError(f"--init-from: {path}: {e}") from None
     dst_grid = Grid.from_axes(case.fluid.axes, case.fluid.geometry.value, halo=0)
-    prolong.check_compatible(case.fluid, src_case.fluid, src.grid, dst_grid)
+    src.warnings = prolong.check_compatible(case.fluid, src_case.fluid, src.grid, dst_grid)
+    for w in src.warnings:
+        log.warning("--init-from: %s", w)
     if not src.t < case.time.t_end * (1.0 - 1e-12):
         raise ConfigError(f"time.t_end: {case.time.t_end:.6g} s is not later than the checkpoint's time "
                           f"{src.t:.6g} s (--init-from continues from there)")
@@ -189,7 +191,7 @@ def run_case(case: Case, out_dir: str | Path, device, *, restart: str | Path | N
         meta["t_start"], meta["step_start"] = sim.t, sim.step_count
     if source is not None:
         meta["init_from"] = {"checkpoint": str(init_from), "t": source.t, "step": source.step,
-                             "cells": list(source.grid.cells)}
+                             "cells": list(source.grid.cells), "warnings": source.warnings}
         meta["t_start"], meta["step_start"] = sim.t, 0
     if comm is not None:
         meta["mpi_ranks"] = comm.Get_size()

@@ -146,7 +146,10 @@ def test_compatibility_errors_name_the_field():
             "fluid.geometry", "3d")
     refused(cases.build("fig08_submerged_jet", params=["cells_per_d=4", "half_width=4", "sound_speed=500"]).fluid,
             "fluid.materials[0]", "water_c500")
-    # a finer grid of the same geometry and a smaller domain are fine
+    refused(cases.build("fig08_submerged_jet", params=["cells_per_d=4", "half_width=4", "standoff=4"]).fluid,
+            "fluid.axes[1]", "y_hi side (no_slip_wall)", "a different geometry")
+    refused(replace(a, boundaries=replace(a.boundaries, inflow_radius=0.3e-3)), "fluid.boundaries.inflow_radius")
+    # a finer grid of the same geometry and a smaller domain (its far-field side moved in) are fine
     for p in (["cells_per_d=8", "half_width=4"], ["cells_per_d=8", "half_width=3"]):
         b = cases.build("fig08_submerged_jet", params=p).fluid
         prolong.check_compatible(b, a, ga, Grid.from_axes(b.axes, b.geometry.value, halo=0))
@@ -206,6 +209,8 @@ def test_coarse_to_fine_chain_starts_at_the_checkpoint_time(coarse, tmp_path):
                  "--out", str(out), "--init-from", str(final)]) == 0
     run = json.loads((out / "case.json").read_text())["run"]
     assert run["init_from"]["t"] == t0 and run["init_from"]["cells"] == [16, 20]
+    # the nozzle's theta follows the cells per D (3 cells): allowed, with the water-hammer warning recorded
+    assert any(w.startswith("fluid.boundaries.nozzle.theta") for w in run["init_from"]["warnings"])
     assert run["t_start"] == t0 and run["t_stop"] == pytest.approx(2.5 * 5e-6, rel=1e-12)
     with h5py.File(out / "series.h5") as f:
         t = f["t"][()]

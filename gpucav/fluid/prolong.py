@@ -32,20 +32,24 @@ from __future__ import annotations
 
 import logging
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field, fields
 
 import numpy as np
 
 from ..grid import Grid
 from ..parallel import whole_from_pieces
 from ..schema import ConfigError
-from .options import SIDES
+from .options import SIDES, Boundary
 from .probes import WallMaps, WallShearMaps
 
 log = logging.getLogger(__name__)
 
 __all__ = ["axis_weights", "prolong_axes", "prolong_conserved", "SourceState", "source_state",
            "check_compatible", "init_fluid"]
+
+
+#: sides that may move inwards (the target domain a part of the source's): open boundaries, not geometry
+_OPEN = (Boundary.FAR_FIELD, Boundary.EXTRAPOLATION)
 
 
 def axis_weights(src: np.ndarray, dst: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -132,6 +136,7 @@ class SourceState:
     t: float
     step: int
     memory: dict[str, np.ndarray]
+    warnings: list[str] = field(default_factory=list)  # what differs and is allowed (check_compatible)
 
 
 def source_state(state: dict[str, np.ndarray], fluid_cfg) -> SourceState:
@@ -153,9 +158,10 @@ def source_state(state: dict[str, np.ndarray], fluid_cfg) -> SourceState:
     return SourceState(grid, np.ascontiguousarray(q), float(state["sim/t"]), int(state.get("sim/step", 0)), memory)
 
 
-def check_compatible(dst_cfg, src_cfg, src_grid: Grid, dst_grid: Grid) -> None:
+def check_compatible(dst_cfg, src_cfg, src_grid: Grid, dst_grid: Grid) -> list[str]:
     """ConfigError naming the field unless the target fluid can start from the source's: same geometry
-    (mode, boundary kind of every side), same materials, and the target domain inside the source's."""
+    (mode, boundary kind and, but for open sides, position of every side, the orifice), same materials, and
+    the target domain inside the source's.  Returns warnings (inflow_changes)."""
     problems = []
     if dst_cfg.geometry != src_cfg.geometry:
         problems.append(f"fluid.geometry: the checkpoint's is {src_cfg.geometry.value!r}, this case's "
@@ -172,6 +178,19 @@ def check_compatible(dst_cfg, src_cfg, src_grid: Grid, dst_grid: Grid) -> None:
             if fd[0] < fs[0] - tol or fd[-1] > fs[-1] + tol:
                 problems.append(f"fluid.axes[{ax}]: this case's domain [{fd[0]:.6g}, {fd[-1]:.6g}] m is not covered "
                                 f"by the checkpoint's [{fs[0]:.6g}, {fs[-1]:.6g}] m")
+            for hi in (0, 1):  # a wall, nozzle plate, axis... is part of the geometry: it must stay where it was
+                side = SIDES[2 * ax + hi]
+                kind = dst_cfg.boundaries.kind(side)
+                if kind not in _OPEN and abs(fd[-1 if hi else 0] - fs[-1 if hi else 0]) > tol:
+                    problems.append(f"fluid.axes[{ax}]: the {side} side ({kind.value}) is at {fd[-1 if hi else 0]:.6g} m, "
+                                    f"the checkpoint's at {fs[-1 if hi else 0]:.6g} m (a different geometry)")
+        bs, bd = src_cfg.boundaries, dst_cfg.boundaries
+        if Boundary.NOZZLE in [bd.kind(s) for s in SIDES[: 2 * dst_grid.dim]]:
+            for name, a, b in (("inflow_radius", bs.inflow_radius, bd.inflow_radius),
+                               ("nozzle.center", tuple(bs.nozzle.center), tuple(bd.nozzle.center))):
+                if a != b:
+                    problems.append(f"fluid.boundaries.{name}: the checkpoint's orifice has {a}, this case's {b} "
+                                    "(a different geometry)")
     if len(dst_cfg.materials) != len(src_cfg.materials):
         problems.append(f"fluid.materials: the checkpoint has {len(src_cfg.materials)} materials, this case "
                         f"{len(dst_cfg.materials)}")
@@ -185,6 +204,30 @@ def check_compatible(dst_cfg, src_cfg, src_grid: Grid, dst_grid: Grid) -> None:
                         "another grid's checkpoint")
     if problems:
         raise ConfigError([f"--init-from: {p}" for p in problems])
+    return inflow_changes(dst_cfg, src_cfg)
+
+
+def inflow_changes(dst_cfg, src_cfg) -> list[str]:
+    """Warnings for inflow / nozzle settings that differ between the checkpoint's case and this one (allowed:
+    e.g. the nozzle's theta follows the cells per D).  A changed face velocity makes the inflow's mass flux
+    jump at the start: a water-hammer pulse rho c dU that, between a nozzle plate and a wall, stays trapped
+    for many acoustic crossings (r-z jet 6 -> 12 cells/D, theta D/2 -> D/4: wall-centre pressure dips to
+    -3.4 MPa every 2 D/V0, still +-2 MPa 6 D/V0 later; with theta D/4 in both runs none)."""
+    bs, bd = src_cfg.boundaries, dst_cfg.boundaries
+    if not any(bd.kind(s) in (Boundary.NOZZLE, Boundary.INFLOW) for s in SIDES):
+        return []
+    out = []
+    for name in ("inflow_speed", "inflow_profile", "inflow_state"):
+        if getattr(bs, name) != getattr(bd, name):
+            out.append(f"fluid.boundaries.{name}: {getattr(bs, name)!r} in the checkpoint, {getattr(bd, name)!r} here")
+    for f in fields(bd.nozzle):
+        a, b = getattr(bs.nozzle, f.name), getattr(bd.nozzle, f.name)
+        if a != b:
+            out.append(f"fluid.boundaries.nozzle.{f.name}: {a!r} in the checkpoint, {b!r} here")
+    if out:
+        out.append("the inflow's face velocity changes at the start (a water-hammer pulse rho c dU); to avoid it, "
+                   "run the source with this case's values (e.g. --set fluid.boundaries.nozzle.theta=...)")
+    return out
 
 
 def _transverse_centres(grid: Grid, axis: int) -> list[np.ndarray]:
