@@ -6,10 +6,16 @@ import warp as wp
 
 f64 = wp.float64
 
-#: largest stencil half-width the kernels take (NucleiConfig.max_stencil's upper bound): sample_stencil keeps the
-#: x axis' normalised weights in a local vector of 2 SCAP + 1 entries (520 bytes of a thread's local memory)
+#: largest stencil half-width the kernels take (NucleiConfig.max_stencil's upper bound); AxisWeights (2 SCAP + 1
+#: entries, 520 bytes of a thread's local memory) held sample_stencil's x weights until nuclei-cubin (the frozen
+#: copy in tools/nuclei_stored_kernel.py still uses it)
 SCAP = 32
 AxisWeights = wp.types.vector(length=2 * SCAP + 1, dtype=f64)
+#: x half-widths up to FASTX (NucleiConfig.max_stencil's default 6: stencils of up to 13 cells in x; the bench's
+#: are 7) keep the sample's x weights in a local vector of 2 FASTX + 1 entries (XWeights, 104 bytes); wider ones
+#: (a max_stencil above 6 only) evaluate them per cell
+FASTX = 6
+XWeights = wp.types.vector(length=2 * FASTX + 1, dtype=f64)
 
 
 @wp.struct
@@ -133,9 +139,15 @@ def build(real, ns) -> None:
         wp.atomic_max(rate, 0, wp.abs(Rd[b]) / R[b])
 
     @wp.func(module=M)
+    def nonneg(x: int):
+        """x, which is never negative here: wp.max(x, 0) tells nvcc so, and it drops Warp's negative-index wrap of
+        each array index (three instructions a read instead of one)."""
+        return wp.max(x, 0)
+
+    @wp.func(module=M)
     def wval(w: wp.array4d(dtype=Any), v: int, i: int, j: int, k: int, h: wp.vec3i):
         """w[v] at cell (k, j, i) + h, as float64 (w of the fluid's type, or the MPI block's float64 wide array)."""
-        return f64(w[v, k + h[2], j + h[1], i + h[0]])
+        return f64(w[v, nonneg(k + h[2]), nonneg(j + h[1]), nonneg(i + h[0])])
 
     @wp.func(module=M)
     def cell_differences(w: wp.array4d(dtype=Any), ip: int, iu: int, i: int, j: int, k: int, h: wp.vec3i,
@@ -148,9 +160,9 @@ def build(real, ns) -> None:
         tx = f64(2.0) * dx[0]
         ty = f64(2.0) * dx[1]
         tz = f64(2.0) * dx[2]
-        kh = k + h[2]
-        jh = j + h[1]
-        ih = i + h[0]
+        kh = nonneg(k + h[2])
+        jh = nonneg(j + h[1])
+        ih = nonneg(i + h[0])
         dd[0, kh, jh, ih] = wval(w, ip, i + 1, j, k, h) - wval(w, ip, i - 1, j, k, h)
         dd[1, kh, jh, ih] = wval(w, ip, i, j + 1, k, h) - wval(w, ip, i, j - 1, k, h)
         dd[2, kh, jh, ih] = wval(w, ip, i, j, k + 1, h) - wval(w, ip, i, j, k - 1, h)
@@ -172,6 +184,36 @@ def build(real, ns) -> None:
         cell_differences(w, ip, iu, i, j, k, h, dx, dd)
 
     @wp.func(module=M)
+    def sample_cell(e: f64, ii: int, j: int, k: int, s1: f64, s2: f64, w: wp.array4d(dtype=Any), ip: int, iu: int,
+                    h: wp.vec3i, wa: wp.array4d(dtype=f64), ia: int, ha: wp.vec3i, dd: wp.array4d(dtype=f64),
+                    hd: wp.vec3i, n: wp.vec3i, tx: f64, ty: f64, tz: f64, p: f64, al: f64, u: wp.vec3d,
+                    gp: wp.vec3d, om: wp.vec3d):
+        """Stencil cell ii (unfolded x index) of row (k, j) (folded, signs s1, s2) with weight e, added to the
+        sums (p, al, u, gp, om): the per-cell term of sample_stencil, one expression for both of its loops."""
+        i = fold(ii, n[0])
+        s0 = fold_sign(ii, n[0])
+        xw = nonneg(i + h[0])
+        yw = nonneg(j + h[1])
+        zw = nonneg(k + h[2])
+        xd = nonneg(i + hd[0])
+        yd = nonneg(j + hd[1])
+        zd = nonneg(k + hd[2])
+        p += e * f64(w[ip, zw, yw, xw])
+        al += e * wa[ia, nonneg(k + ha[2]), nonneg(j + ha[1]), nonneg(i + ha[0])]
+        u[0] = u[0] + e * s0 * f64(w[iu, zw, yw, xw])
+        u[1] = u[1] + e * s1 * f64(w[iu + 1, zw, yw, xw])
+        u[2] = u[2] + e * s2 * f64(w[iu + 2, zw, yw, xw])
+        # central differences of p and the vorticity (dw/dy - dv/dz, du/dz - dw/dx, dv/dx - du/dy) of the cell,
+        # precomputed per cell (cell_differences: the same expressions)
+        gp[0] = gp[0] + e * s0 * dd[0, zd, yd, xd] / tx
+        gp[1] = gp[1] + e * s1 * dd[1, zd, yd, xd] / ty
+        gp[2] = gp[2] + e * s2 * dd[2, zd, yd, xd] / tz
+        om[0] = om[0] + e * s1 * s2 * dd[3, zd, yd, xd]
+        om[1] = om[1] + e * s0 * s2 * dd[4, zd, yd, xd]
+        om[2] = om[2] + e * s0 * s1 * dd[5, zd, yd, xd]
+        return p, al, u, gp, om
+
+    @wp.func(module=M)
     def sample_stencil(b: int, w: wp.array4d(dtype=Any), ip: int, iu: int, h: wp.vec3i, wa: wp.array4d(dtype=f64),
                        ia: int, ha: wp.vec3i, dd: wp.array4d(dtype=f64), hd: wp.vec3i,
                        pos: wp.array(dtype=wp.vec3d), active: wp.array(dtype=wp.int32),
@@ -185,6 +227,10 @@ def build(real, ns) -> None:
         cell indices global (whole-grid lo, dx, n).  Per stencil cell it reads 11 values and divides 3 times, and
         evaluates no exponential (the x weights are computed once, y and z per row): the same numbers in the same
         order as the per-cell form (23 reads, 9 divisions, an exp per cell), bitwise.
+        The x weights sit in a local vector of 2 FASTX + 1 entries (XWeights) when the x half-width is at most
+        FASTX (every stencil of the default max_stencil), else each is evaluated per cell, the same expression
+        (nuclei-cubin, 2026-12-25: the 2 SCAP + 1 entries of the vector before were 520 bytes of local memory a
+        thread and 65 local stores of its zero fill a nucleus).
         A summation by parts (the difference weights (W_{i-1} - W_{i+1}) / 2 dx on p, u instead of central
         differences of p, u under W) would read 5 values a cell, with other round-off and care at the folds."""
         if active[b] == 0:
@@ -201,16 +247,18 @@ def build(real, ns) -> None:
         u = wp.vec3d(f64(0.0), f64(0.0), f64(0.0))
         gp = wp.vec3d(f64(0.0), f64(0.0), f64(0.0))
         om = wp.vec3d(f64(0.0), f64(0.0), f64(0.0))
-        # the normalised x weights g_x / Z_x of the stencil's indices, once per nucleus (in a local vector: the
-        # innermost loop's weight, the one evaluated per cell before); the y and z ones per row / plane as before
-        # (the products take them in the order of the per-cell evaluation: g_x / Z_x * (g_y / Z_y) * (g_z / Z_z))
+        # the normalised x weights g_x / Z_x of the stencil's indices, once per nucleus (the innermost loop's
+        # weight, the one evaluated per cell before); the y and z ones per row / plane as before (the products
+        # take them in the order of the per-cell evaluation: g_x / Z_x * (g_y / Z_y) * (g_z / Z_z))
         x0 = hc[0] - sx
-        wx = AxisWeights()
-        for m in range(2 * sx + 1):
-            wx[m] = gauss(x0 + m, lo[0], dx[0], x[0], sig) / z[0]
         tx = f64(2.0) * dx[0]
         ty = f64(2.0) * dx[1]
         tz = f64(2.0) * dx[2]
+        fast = sx <= FASTX
+        wr = XWeights()
+        if fast:
+            for m in range(2 * sx + 1):
+                wr[m] = gauss(x0 + m, lo[0], dx[0], x[0], sig) / z[0]
         for kk in range(hc[2] - sz, hc[2] + sz + 1):
             ez = gauss(kk, lo[2], dx[2], x[2], sig) / z[2]
             k = fold(kk, n[2])
@@ -219,23 +267,15 @@ def build(real, ns) -> None:
                 ey = gauss(jj, lo[1], dx[1], x[1], sig) / z[1]
                 j = fold(jj, n[1])
                 s1 = fold_sign(jj, n[1])
-                for ii in range(x0, hc[0] + sx + 1):
-                    e = wx[ii - x0] * ey * ez
-                    i = fold(ii, n[0])
-                    s0 = fold_sign(ii, n[0])
-                    p += e * wval(w, ip, i, j, k, h)
-                    al += e * wval(wa, ia, i, j, k, ha)
-                    u[0] = u[0] + e * s0 * wval(w, iu, i, j, k, h)
-                    u[1] = u[1] + e * s1 * wval(w, iu + 1, i, j, k, h)
-                    u[2] = u[2] + e * s2 * wval(w, iu + 2, i, j, k, h)
-                    # central differences of p and the vorticity (dw/dy - dv/dz, du/dz - dw/dx, dv/dx - du/dy)
-                    # of the cell, precomputed per cell (cell_differences: the same expressions)
-                    gp[0] = gp[0] + e * s0 * dd[0, k + hd[2], j + hd[1], i + hd[0]] / tx
-                    gp[1] = gp[1] + e * s1 * dd[1, k + hd[2], j + hd[1], i + hd[0]] / ty
-                    gp[2] = gp[2] + e * s2 * dd[2, k + hd[2], j + hd[1], i + hd[0]] / tz
-                    om[0] = om[0] + e * s1 * s2 * dd[3, k + hd[2], j + hd[1], i + hd[0]]
-                    om[1] = om[1] + e * s0 * s2 * dd[4, k + hd[2], j + hd[1], i + hd[0]]
-                    om[2] = om[2] + e * s0 * s1 * dd[5, k + hd[2], j + hd[1], i + hd[0]]
+                for m in range(2 * sx + 1):
+                    ex = f64(0.0)
+                    if fast:
+                        ex = wr[m]
+                    else:
+                        ex = gauss(x0 + m, lo[0], dx[0], x[0], sig) / z[0]
+                    e = ex * ey * ez
+                    p, al, u, gp, om = sample_cell(e, x0 + m, j, k, s1, s2, w, ip, iu, h, wa, ia, ha, dd, hd, n,
+                                                   tx, ty, tz, p, al, u, gp, om)
         p_s[b] = p
         u_s[b] = u
         gp_s[b] = gp
