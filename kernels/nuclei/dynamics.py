@@ -102,6 +102,36 @@ def build(real, ns) -> None:
         return r
 
     @wp.func(module=M)
+    def yscale(a: f64, d: Y):
+        """a d: the first term of axpy's sum."""
+        r = Y()
+        r.R = a * d.R
+        r.Rd = a * d.Rd
+        r.x = a * d.x
+        r.v = a * d.v
+        return r
+
+    @wp.func(module=M)
+    def yacc(acc: Y, a: f64, d: Y):
+        """acc + a d: one more term of axpy's sum, added as axpy adds it (left to right)."""
+        r = Y()
+        r.R = acc.R + a * d.R
+        r.Rd = acc.Rd + a * d.Rd
+        r.x = acc.x + a * d.x
+        r.v = acc.v + a * d.v
+        return r
+
+    @wp.func(module=M)
+    def ystage(y: Y, h: f64, acc: Y):
+        """y + h acc: axpy's result from its sum."""
+        r = Y()
+        r.R = y.R + h * acc.R
+        r.Rd = y.Rd + h * acc.Rd
+        r.x = y.x + h * acc.x
+        r.v = y.v + h * acc.v
+        return r
+
+    @wp.func(module=M)
     def vmax(a: wp.vec3d):
         return wp.max(wp.abs(a[0]), wp.max(wp.abs(a[1]), wp.abs(a[2])))
 
@@ -161,18 +191,31 @@ def build(real, ns) -> None:
                 # the uncontrolled rest: steps of dt / 8 whatever h shrank to (h can be ~0.2^cap dt by now, and a
                 # broken (NaN) nucleus would otherwise creep through the interval forever)
                 hh = wp.min(dt - s, f64(0.125) * dt)
-            k2 = deriv(axpy(y, hh, k1, f64(0.2), k1, z, k1, z, k1, z, k1, z, k1, z), s + f64(0.2) * hh, g0, r0, loc, L)
-            k3 = deriv(axpy(y, hh, k1, f64(3.0 / 40.0), k2, f64(9.0 / 40.0), k1, z, k1, z, k1, z, k1, z),
-                       s + f64(0.3) * hh, g0, r0, loc, L)
-            k4 = deriv(axpy(y, hh, k1, f64(44.0 / 45.0), k2, f64(-56.0 / 15.0), k3, f64(32.0 / 9.0), k1, z, k1, z, k1, z),
-                       s + f64(0.8) * hh, g0, r0, loc, L)
-            k5 = deriv(axpy(y, hh, k1, f64(19372.0 / 6561.0), k2, f64(-25360.0 / 2187.0), k3, f64(64448.0 / 6561.0),
-                            k4, f64(-212.0 / 729.0), k1, z, k1, z), s + f64(8.0 / 9.0) * hh, g0, r0, loc, L)
-            k6 = deriv(axpy(y, hh, k1, f64(9017.0 / 3168.0), k2, f64(-355.0 / 33.0), k3, f64(46732.0 / 5247.0),
-                            k4, f64(49.0 / 176.0), k5, f64(-5103.0 / 18656.0), k1, z), s + hh, g0, r0, loc, L)
-            yn = axpy(y, hh, k1, f64(35.0 / 384.0), k3, f64(500.0 / 1113.0), k4, f64(125.0 / 192.0),
-                      k5, f64(-2187.0 / 6784.0), k6, f64(11.0 / 84.0), k1, z)
-            k7 = deriv(yn, s + hh, g0, r0, loc, L)
+            # the stage sums, yn's sum and the error's sum are axpy's and the error's sums term by term in their
+            # order (the zero-weight terms z k1 included): the same operations, bitwise.  k2 .. k5 are summed
+            # into the k6 stage, yn's and the error's sums just before k6, so that k6 and k7 are evaluated with
+            # k1, two partial sums and y live instead of k1 .. k6 (nuclei-cubin, 2026-12-25: 255 registers + 32
+            # bytes of spill before on sm_90)
+            acc = yscale(f64(0.2), k1)
+            for _q in range(5):
+                acc = yacc(acc, z, k1)
+            k2 = deriv(ystage(y, hh, acc), s + f64(0.2) * hh, g0, r0, loc, L)
+            acc = yacc(yscale(f64(3.0 / 40.0), k1), f64(9.0 / 40.0), k2)
+            for _q in range(4):
+                acc = yacc(acc, z, k1)
+            k3 = deriv(ystage(y, hh, acc), s + f64(0.3) * hh, g0, r0, loc, L)
+            acc = yacc(yacc(yscale(f64(44.0 / 45.0), k1), f64(-56.0 / 15.0), k2), f64(32.0 / 9.0), k3)
+            for _q in range(3):
+                acc = yacc(acc, z, k1)
+            k4 = deriv(ystage(y, hh, acc), s + f64(0.8) * hh, g0, r0, loc, L)
+            acc = yacc(yacc(yacc(yscale(f64(19372.0 / 6561.0), k1), f64(-25360.0 / 2187.0), k2),
+                            f64(64448.0 / 6561.0), k3), f64(-212.0 / 729.0), k4)
+            for _q in range(2):
+                acc = yacc(acc, z, k1)
+            k5 = deriv(ystage(y, hh, acc), s + f64(8.0 / 9.0) * hh, g0, r0, loc, L)
+            acc = yacc(yacc(yacc(yacc(yscale(f64(9017.0 / 3168.0), k1), f64(-355.0 / 33.0), k2),
+                                 f64(46732.0 / 5247.0), k3), f64(49.0 / 176.0), k4), f64(-5103.0 / 18656.0), k5)
+            acc = yacc(acc, z, k1)
             # error = y5 - y4 with the classic coefficient differences
             e1 = f64(71.0 / 57600.0)
             e3 = f64(-71.0 / 16695.0)
@@ -180,10 +223,18 @@ def build(real, ns) -> None:
             e5 = f64(-17253.0 / 339200.0)
             e6 = f64(22.0 / 525.0)
             e7 = f64(-1.0 / 40.0)
-            eR = hh * (e1 * k1.R + e3 * k3.R + e4 * k4.R + e5 * k5.R + e6 * k6.R + e7 * k7.R)
-            eRd = hh * (e1 * k1.Rd + e3 * k3.Rd + e4 * k4.Rd + e5 * k5.Rd + e6 * k6.Rd + e7 * k7.Rd)
-            ex = hh * (e1 * k1.x + e3 * k3.x + e4 * k4.x + e5 * k5.x + e6 * k6.x + e7 * k7.x)
-            ev = hh * (e1 * k1.v + e3 * k3.v + e4 * k4.v + e5 * k5.v + e6 * k6.v + e7 * k7.v)
+            sol = yacc(yacc(yacc(yscale(f64(35.0 / 384.0), k1), f64(500.0 / 1113.0), k3), f64(125.0 / 192.0), k4),
+                       f64(-2187.0 / 6784.0), k5)
+            err5 = yacc(yacc(yacc(yscale(e1, k1), e3, k3), e4, k4), e5, k5)
+            k6 = deriv(ystage(y, hh, acc), s + hh, g0, r0, loc, L)
+            yn = ystage(y, hh, yacc(yacc(sol, f64(11.0 / 84.0), k6), z, k1))
+            err5 = yacc(err5, e6, k6)
+            k7 = deriv(yn, s + hh, g0, r0, loc, L)
+            err5 = yacc(err5, e7, k7)
+            eR = hh * err5.R
+            eRd = hh * err5.Rd
+            ex = hh * err5.x
+            ev = hh * err5.v
             sR = atol_r + rtol * wp.max(wp.abs(y.R), wp.abs(yn.R))
             # wall speed scale: its own size or the speed that moves R by its tolerance over the sub-step
             sRd = rtol * wp.max(wp.abs(y.Rd), wp.abs(yn.Rd)) + sR / hh
