@@ -33,6 +33,7 @@ from .. import parallel
 from ..parallel import Decomposition, HaloExchange
 from ..kernels.fluid import kernels_for, stage_kernels_for, viscous_kernels_for
 from ..kernels.fluid.clock import BAD, BAD_DT, CFL, CLOCK_SIZE, DT, DT_MAX, MEM_T, STEPS, T, T_END, T_EVENT, TOL, VISC
+from ..kernels.fluid.diagnostics import reduce_launch
 from ..materials import MieGruneisen, material_table
 from .boundaries import Boundaries
 from .initial import initial_conserved, inflow_primitives
@@ -450,13 +451,16 @@ class FluidSolver:
     def _signal_rates(self) -> None:
         """self._rate = max (|u| + c) / dx, self._nu_rate = max nu / dx^2 (viscous) over the current primitives."""
         g = self.grid
+        # one atomic max a block of cells, not one a cell (diagnostics.reduce_launch; bitwise the same maximum)
+        dims, bd, extents = reduce_launch(g.interior_shape, self.device)
         self._rate.zero_()
-        wp.launch(self.k.max_signal_rate, dim=g.interior_shape, device=self.device,
-                  inputs=[self.w, self.mat, self.nmat, self.dim, *self.faces, *g.halos], outputs=[self._rate])
+        wp.launch(self.k.max_signal_rate, dim=dims, block_dim=bd, device=self.device,
+                  inputs=[self.w, self.mat, self.nmat, self.dim, *self.faces, *g.halos, *extents],
+                  outputs=[self._rate])
         if self.viscous:
             self._nu_rate.zero_()
-            wp.launch(self.kv.max_viscous_rate, dim=g.interior_shape, device=self.device,
-                      inputs=[self.w, self.visc, *self.faces, *g.halos], outputs=[self._nu_rate])
+            wp.launch(self.kv.max_viscous_rate, dim=dims, block_dim=bd, device=self.device,
+                      inputs=[self.w, self.visc, *self.faces, *g.halos, *extents], outputs=[self._nu_rate])
 
     def max_dt(self, cfl: float) -> float:
         """Eq. 22 on the current primitives: dt = CFL min_cells dx_min / (|u| + c) (and the viscous limit)."""

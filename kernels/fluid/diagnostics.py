@@ -2,6 +2,19 @@
 
 import warp as wp
 
+REDUCE_BLOCK = 256  # threads per block of the block-reduced maxima (Warp's default block_dim: no extra build)
+
+
+def reduce_launch(shape, device) -> tuple[tuple[int, int], int | None, list[int]]:
+    """(launch dim, block_dim, [nx, ny, ncell]) of a block-reduced kernel (max_signal_rate, max_viscous_rate)
+    over an interior of ``shape`` (nk, nj, ni): blocks of REDUCE_BLOCK threads on CUDA; on the CPU, where Warp's
+    tiles are one thread wide, blocks of one and block_dim None (the module's default: no second CPU build)."""
+    nk, nj, ni = shape
+    ncell = nk * nj * ni
+    if wp.get_device(device).is_cuda:
+        return ((ncell + REDUCE_BLOCK - 1) // REDUCE_BLOCK, REDUCE_BLOCK), REDUCE_BLOCK, [ni, nj, ncell]
+    return (ncell, 1), None, [ni, nj, ncell]
+
 
 def build(real, ns) -> None:
     Arr = wp.array4d(dtype=real)
@@ -9,26 +22,42 @@ def build(real, ns) -> None:
     Vec = wp.array(dtype=real)
     side_cell, cell_rho_c = ns.side_cell, ns.cell_rho_c
 
+    @wp.func
+    def interior_cell(c: int, nx: int, ny: int, hx: int, hy: int, hz: int):
+        """(i, j, k) of flat interior index c (i fastest, as the 3D launches' (kk, jj, ii))."""
+        row = c / nx
+        return c - row * nx + hx, row % ny + hy, row / ny + hz
+
     @wp.kernel(module=ns.module, enable_backward=False)
     def max_signal_rate(w: Arr, mat: Mat, nmat: int, dim: int, xf: Vec, yf: Vec, zf: Vec,
-                        hx: int, hy: int, hz: int, out: Vec):
-        """out[0] = max over cells of (|u| + c) / dx_min,cell, so that eq. 22 gives dt = CFL / out[0]."""
-        kk, jj, ii = wp.tid()
-        i = ii + hx
-        j = jj + hy
-        k = kk + hz
-        n = nmat
-        rho, c = cell_rho_c(w, mat, nmat, dim, i, j, k)
-        u2 = real(0.0)
-        for d in range(dim):
-            u = w[2 * n + d, k, j, i]
-            u2 = u2 + u * u
-        dx = xf[i + 1] - xf[i]
-        if dim > 1:
-            dx = wp.min(dx, yf[j + 1] - yf[j])
-        if dim > 2:
-            dx = wp.min(dx, zf[k + 1] - zf[k])
-        wp.atomic_max(out, 0, (wp.sqrt(u2) + c) / dx)
+                        hx: int, hy: int, hz: int, nx: int, ny: int, ncell: int, out: Vec):
+        """out[0] = max(out[0], max over cells of (|u| + c) / dx_min,cell), so that eq. 22 gives dt = CFL / out[0].
+
+        Launch dim (blocks, B) with block_dim B (``reduce_launch``): thread (b, l) takes flat interior cell
+        b B + l (cells past ``ncell`` contribute 0, below every rate), the block's maximum (wp.tile_max) goes
+        to out[0] with one atomic_max from lane 0 instead of one per cell (until b61c743: one per cell, a
+        compare-and-swap loop on CUDA; tools/step_stored_kernels.py).  A maximum is exact and Warp's float max
+        and tile_max both skip NaN (fmax), so out[0] is the same bit for bit."""
+        b, lane = wp.tid()
+        cell = b * wp.block_dim() + lane
+        rate = real(0.0)
+        if cell < ncell:
+            i, j, k = interior_cell(cell, nx, ny, hx, hy, hz)
+            n = nmat
+            rho, c = cell_rho_c(w, mat, nmat, dim, i, j, k)
+            u2 = real(0.0)
+            for d in range(dim):
+                u = w[2 * n + d, k, j, i]
+                u2 = u2 + u * u
+            dx = xf[i + 1] - xf[i]
+            if dim > 1:
+                dx = wp.min(dx, yf[j + 1] - yf[j])
+            if dim > 2:
+                dx = wp.min(dx, zf[k + 1] - zf[k])
+            rate = (wp.sqrt(u2) + c) / dx
+        top = wp.tile_max(wp.tile(rate))
+        if lane == 0:
+            wp.atomic_max(out, 0, top[0])
 
     @wp.kernel(module=ns.module, enable_backward=False)
     def find_bad_cell(q: Arr, w: Arr, nmat: int, dim: int, hx: int, hy: int, hz: int,
@@ -73,4 +102,5 @@ def build(real, ns) -> None:
         peak[t1, t0] = wp.max(peak[t1, t0], p)
         impulse[t1, t0] = impulse[t1, t0] + (p - p_ref) * dts
 
+    ns.interior_cell = interior_cell
     ns.max_signal_rate, ns.find_bad_cell, ns.accumulate_wall_loads = max_signal_rate, find_bad_cell, accumulate_wall_loads

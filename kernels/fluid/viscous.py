@@ -325,23 +325,34 @@ def build(real, ns, max_registers=None) -> None:
 
     @wp.kernel(module=ns.module, enable_backward=False)
     def max_viscous_rate(w: wp.array4d(dtype=real), visc: Vec, xf: Vec, yf: Vec, zf: Vec, hx: int, hy: int, hz: int,
-                         out: Vec):
-        """out[0] = max over cells of nu / dx_min^2 (nu = mu_mix / rho), for dt <= 1 / (2 dim out)."""
-        kk, jj, ii = wp.tid()
-        i = ii + hx
-        j = jj + hy
-        k = kk + hz
-        rho = real(0.0)
-        mu = real(0.0)
-        for m in range(NM):
-            rho = rho + w[m, k, j, i] * w[NM + m, k, j, i]
-            mu = mu + w[m, k, j, i] * visc[m]
-        dx = xf[i + 1] - xf[i]
-        if DIM > 1:
-            dx = wp.min(dx, yf[j + 1] - yf[j])
-        if DIM > 2:
-            dx = wp.min(dx, zf[k + 1] - zf[k])
-        wp.atomic_max(out, 0, mu / rho / (dx * dx))
+                         nx: int, ny: int, ncell: int, out: Vec):
+        """out[0] = max(out[0], max over cells of nu / dx_min^2) (nu = mu_mix / rho), for dt <= 1 / (2 dim out).
+
+        Block-reduced as diagnostics.max_signal_rate (launch: diagnostics.reduce_launch): flat interior cell
+        b B + l, the block's wp.tile_max, one atomic_max a block (until b61c743 one a cell:
+        tools/step_stored_kernels.py); the same value bit for bit."""
+        b, lane = wp.tid()
+        cell = b * wp.block_dim() + lane
+        rate = real(0.0)
+        if cell < ncell:
+            row = cell / nx
+            i = cell - row * nx + hx
+            j = row % ny + hy
+            k = row / ny + hz
+            rho = real(0.0)
+            mu = real(0.0)
+            for m in range(NM):
+                rho = rho + w[m, k, j, i] * w[NM + m, k, j, i]
+                mu = mu + w[m, k, j, i] * visc[m]
+            dx = xf[i + 1] - xf[i]
+            if DIM > 1:
+                dx = wp.min(dx, yf[j + 1] - yf[j])
+            if DIM > 2:
+                dx = wp.min(dx, zf[k + 1] - zf[k])
+            rate = mu / rho / (dx * dx)
+        top = wp.tile_max(wp.tile(rate))
+        if lane == 0:
+            wp.atomic_max(out, 0, top[0])
 
     ns.viscous_cell_gradients, ns.add_viscous_divergence = viscous_cell_gradients, add_viscous_divergence
     ns.viscous_halo_gradients = viscous_halo_gradients
