@@ -329,8 +329,8 @@ def build(real, ns) -> None:
         """Row t of the gather's DepositRows from nucleus order[t] (the sort by home cell; skipped when inactive):
         what the gather's per-pair terms took of it, computed once (the one-rank deposit and the MPI block's, on
         its own + ghost rows, launch this kernel alike)."""
-        t = wp.tid()
-        b = order[t]
+        t = nonneg(wp.tid())
+        b = nonneg(order[t])
         if active[b] == 0:
             return
         x = pos[b]
@@ -342,7 +342,7 @@ def build(real, ns) -> None:
             s = half_width(sig, dx[a], smax)
             sp[a] = s
             for m in range(2 * s + 1):
-                rows.wgt[t, a, m] = gauss(hb[a] - s + m, lo[a], dx[a], x[a], sig)
+                rows.wgt[t, a, nonneg(m)] = gauss(hb[a] - s + m, lo[a], dx[a], x[a], sig)
         rows.home[t] = hb
         rows.span[t] = sp
         rows.zprod[t] = z[0] * z[1] * z[2]
@@ -359,13 +359,13 @@ def build(real, ns) -> None:
         row t's kernel table (column m: index hb - s + m)."""
         acc = f64(0.0)
         if c >= hb - s and c <= hb + s:
-            acc += wgt[t, ax, c - hb + s]
+            acc += wgt[t, ax, nonneg(c - hb + s)]
         m = -1 - c
         if m >= hb - s and m <= hb + s:
-            acc += wgt[t, ax, m - hb + s]
+            acc += wgt[t, ax, nonneg(m - hb + s)]
         m = 2 * n - 1 - c
         if m >= hb - s and m <= hb + s:
-            acc += wgt[t, ax, m - hb + s]
+            acc += wgt[t, ax, nonneg(m - hb + s)]
         return acc
 
     @wp.func(module=M)
@@ -373,18 +373,19 @@ def build(real, ns) -> None:
                    aa: f64, rr: f64, fo: wp.vec3d):
         """Row t's term of the gather into the whole grid's cell (gk, gj, gi), added to the sums (a, ar, aa,
         rr, fo) (gather_cell and gather_cell_rows: one expression for every gather)."""
-        hb = rows.home[t]
-        sp = rows.span[t]
-        gx = axis_share(rows.wgt, t, 0, gi, hb[0], sp[0], n[0])
+        r = nonneg(t)
+        hb = rows.home[r]
+        sp = rows.span[r]
+        gx = axis_share(rows.wgt, r, 0, gi, hb[0], sp[0], n[0])
         if gx > f64(0.0):
-            gy = axis_share(rows.wgt, t, 1, gj, hb[1], sp[1], n[1])
-            gz = axis_share(rows.wgt, t, 2, gk, hb[2], sp[2], n[2])
-            e = gx * gy * gz / rows.zprod[t] / cvol
-            a += e * rows.vol[t]
-            ar += e * rows.vrate[t]
-            aa += e * rows.vacc[t]
-            fo = fo + e * rows.force[t]
-            rr += e * rows.rdep[t]
+            gy = axis_share(rows.wgt, r, 1, gj, hb[1], sp[1], n[1])
+            gz = axis_share(rows.wgt, r, 2, gk, hb[2], sp[2], n[2])
+            e = gx * gy * gz / rows.zprod[r] / cvol
+            a += e * rows.vol[r]
+            ar += e * rows.vrate[r]
+            aa += e * rows.vacc[r]
+            fo = fo + e * rows.force[r]
+            rr += e * rows.rdep[r]
         return a, ar, aa, rr, fo
 
     @wp.func(module=M)
@@ -441,7 +442,7 @@ def build(real, ns) -> None:
         for kk in range(wp.max(k - reach, 0), wp.min(k + reach, n[2] - 1) + 1):
             for jj in range(wp.max(j - reach, 0), wp.min(j + reach, n[1] - 1) + 1):
                 row = (kk * n[1] + jj) * n[0]
-                for t in range(lb[row + i0], lb[row + i1 + 1]):
+                for t in range(lb[nonneg(row + i0)], lb[nonneg(row + i1 + 1)]):
                     a, ar, aa, rr, fo = gather_one(t, k, j, i, rows, n, cvol, a, ar, aa, rr, fo)
         store_cell(field, k, j, i, a, ar, fo, aa, rr)
 
