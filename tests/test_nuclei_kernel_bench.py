@@ -1,5 +1,6 @@
 """tools/nuclei_kernel_bench.py on the CPU at a small size: the rewritten nuclei kernels (kernels/nuclei: sample,
-step_nuclei, deposit_rows, deposit_gather_near) give bit for bit the outputs of the frozen pre-rewrite copies
+step_nuclei and step_nuclei_sorted in the order of
+the last step's sub-step counts, deposit_rows, deposit_gather_near) give bit for bit the outputs of the frozen pre-rewrite copies
 (tools/nuclei_stored_kernel.py) on the bench's state after two coupled steps (the tool exits 1 on any differing
 output array, or when every output of a kernel is zero).  Two set-ups: the bench's (kernel width 1, stencil
 half-width 3: the sample's x weights in its local vector) and kernel width 2.5 with max_stencil 8 (half-width 8 >
@@ -24,7 +25,9 @@ def test_new_nuclei_kernels_bitwise_equal_the_frozen_ones(extra, capsys):
     out = capsys.readouterr().out
     assert rc == 0, out
     for kernel in ("sample", "step", "rows", "gather"):
-        line = next(x for x in out.splitlines() if x.strip().startswith(kernel + " "))
-        assert "bitwise equal" in line, line
+        lines = [x for x in out.splitlines() if x.strip().startswith(kernel + " ")]
+        assert len(lines) == (2 if kernel == "step" else 1), out  # step: new and new_sorted
+        for line in lines:
+            assert "bitwise equal" in line, line
     if extra:
         assert "reach 8" in out, out  # the wide set-up really has stencils wider than FASTX

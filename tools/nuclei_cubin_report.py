@@ -27,9 +27,11 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-#: the kernels of the bench's coupled step (NucleiSolver: sample, radial step, deposit)
+#: the kernels of the bench's coupled step (NucleiSolver: sample, radial step, deposit), and step_nuclei_sorted
+#: (tools/nuclei_kernel_bench.py's variant)
 HOT = ("prepare_nuclei", "sample_differences", "sample_fluid_sorted", "correct_pressure", "step_nuclei",
-       "bubble_sources", "volume_acceleration", "deposit_rows", "deposit_gather_near", "add_mixture_sources")
+       "step_nuclei_sorted", "bubble_sources", "volume_acceleration", "deposit_rows", "deposit_gather_near",
+       "add_mixture_sources")
 #: SASS opcodes counted (sm_70+: low 12 bits)
 OPS = {"LDL": 0x983, "STL": 0x387, "LDG": 0x981, "STG": 0x986, "MUFU": 0x308, "CALL": 0x944}
 

@@ -114,6 +114,36 @@ def versions(nu, fl, t: float, dt: float):
 
         out["step"][name] = (step, res)
 
+    # step, sorted: thread t steps nucleus order[t], order = the nuclei sorted by their sub-step count of the last
+    # step (a radix sort of 1e6 int keys; the sort and its copies are inside the timing)
+    cap = s.capacity
+    keys, vals = wp.empty(2 * cap, dtype=wp.int32, device=dev), wp.empty(2 * cap, dtype=wp.int32, device=dev)
+    iota = wp.array(np.arange(cap, dtype=np.int32), device=dev)
+    last = wp.clone(s.substeps)
+    L = new.Liquid()
+    for f in ("rho", "c", "mu", "sigma", "pv", "k", "lift", "g", "move", "mix"):
+        setattr(L, f, getattr(s.L, f))
+    st = {f: like(getattr(s, f)) for f in STEP_INOUT}
+    res = dict(st, counters=wp.zeros_like(s.counters), substeps=wp.zeros_like(s.substeps),
+               omega=wp.zeros_like(s.omega))
+
+    def step_sorted(L=L, st=st, res=res):
+        for f in STEP_INOUT:
+            wp.copy(st[f], snap[f])
+        res["counters"].zero_()
+        res["omega"].zero_()
+        wp.copy(keys, last, count=cap)
+        wp.copy(vals, iota, count=cap)
+        wp.utils.radix_sort_pairs(keys, vals, cap)
+        wp.launch(new.step_nuclei_sorted, dim=cap, device=dev,
+                  inputs=[vals, st["pos"], st["vel"], st["R"], st["Rd"], st["Rdd"], s.R0, s.pg0, s.active,
+                          st["hlast"], s.p_old, s.p_new, s.u_s, s.gp_s, s.om_s, s.a_s, s.sigma, L, float(t),
+                          float(dt), float(c.rtol), float(c.atol_radius), float(c.atol_velocity),
+                          int(c.max_substeps)],
+                  outputs=[st["ext"], res["counters"], res["substeps"], res["omega"]])
+
+    out["step"]["new_sorted"] = (step_sorted, res)
+
     def restore():
         for f in STEP_INOUT:
             wp.copy(out["step"]["new"][1][f], snap[f])
@@ -143,6 +173,23 @@ def versions(nu, fl, t: float, dt: float):
 
         out["gather"][name] = (gather, {"field": field})
     return out, restore
+
+
+def lockstep(x: np.ndarray) -> float:
+    """The useful share of a warp's lanes when each warp of 32 consecutive threads runs as many sub-steps as its
+    slowest thread (thread t doing x[t] tries)."""
+    grp = np.concatenate([x, np.zeros(-len(x) % 32, dtype=x.dtype)]).reshape(-1, 32)
+    return float(x.sum()) / max(float(32 * grp.max(axis=1).sum()), 1.0)
+
+
+def substep_report(last: np.ndarray, now: np.ndarray, active: np.ndarray) -> str:
+    """This step's tries per nucleus and the lock-step share in slot order (step_nuclei) and in the order of the
+    last step's counts (step_nuclei_sorted: the radix sort is stable, as np.argsort's 'stable')."""
+    sub = now[active != 0]
+    order = np.argsort(last, kind="stable")
+    return (f"tries this step: mean {sub.mean():.2f}, max {sub.max()}; warp lock-step share in slot order "
+            f"{lockstep(now):.0%}, in the last step's order {lockstep(now[order]):.0%} (ideal, this step's own order: "
+            f"{lockstep(np.sort(now)):.0%})")
 
 
 def main(argv=None) -> int:
@@ -178,6 +225,7 @@ def main(argv=None) -> int:
     print(f"set-up and first launches {time.perf_counter() - t0:.1f} s: {a.n}^3 {a.precision}, {active} active nuclei,"
           f" kernel width {a.kernel_width}, max stencil {a.max_stencil}, reach {int(s.maxima.numpy()[0])}, "
           f"dt {dt:.3e} s on {dev.name}", flush=True)
+    last_counts = s.substeps.numpy()  # the last lead step's tries per slot (inactive slots 0)
     rounds = []
     for r in range(2):
         tr = {}
@@ -200,24 +248,30 @@ def main(argv=None) -> int:
             fn()
             wp.synchronize()
             got[vname] = {f: arr.numpy() for f, arr in res.items()}
-        same = all(np.array_equal(got["old"][f], got["new"][f], equal_nan=True) for f in got["old"])
-        worst, nonzero = 0.0, 0
-        for f in got["old"]:
-            x, y = np.asarray(got["old"][f], dtype=np.float64), np.asarray(got["new"][f], dtype=np.float64)
-            scale = float(np.nanmax(np.abs(x))) if x.size else 0.0
-            nonzero += scale > 0.0
-            if scale > 0.0:
-                worst = max(worst, float(np.nanmax(np.abs(x - y))) / scale)
         told = [rd[(kname, "old")] for rd in rounds]
-        tnew = [rd[(kname, "new")] for rd in rounds]
-        line = (f"  {kname:7s} old {told[0]:8.3f} {told[1]:8.3f} | new {tnew[0]:8.3f} {tnew[1]:8.3f} | "
-                f"old/new {sum(told) / sum(tnew):5.2f} | "
-                + ("bitwise equal" if same else f"max |diff| / max |old| {worst:.2e}")
-                + f" ({nonzero} of {len(got['old'])} outputs not all zero)")
-        if kname == "step":
-            line += f" | restore {rounds[0][('step', 'restore')]:.3f} {rounds[1][('step', 'restore')]:.3f}"
-        print(line)
-        ok = ok and nonzero > 0 and (same if not dev.is_cuda else worst <= 1e-6)
+        for vname in vs:
+            if vname == "old":
+                continue
+            same = all(np.array_equal(got["old"][f], got[vname][f], equal_nan=True) for f in got["old"])
+            worst, nonzero = 0.0, 0
+            for f in got["old"]:
+                x = np.asarray(got["old"][f], dtype=np.float64)
+                y = np.asarray(got[vname][f], dtype=np.float64)
+                scale = float(np.nanmax(np.abs(x))) if x.size else 0.0
+                nonzero += scale > 0.0
+                if scale > 0.0:
+                    worst = max(worst, float(np.nanmax(np.abs(x - y))) / scale)
+            tnew = [rd[(kname, vname)] for rd in rounds]
+            line = (f"  {kname:7s} old {told[0]:8.3f} {told[1]:8.3f} | {vname} {tnew[0]:8.3f} {tnew[1]:8.3f} | "
+                    f"old/{vname} {sum(told) / sum(tnew):5.2f} | "
+                    + ("bitwise equal" if same else f"max |diff| / max |old| {worst:.2e}")
+                    + f" ({nonzero} of {len(got['old'])} outputs not all zero)")
+            if kname == "step":
+                line += f" | restore {rounds[0][('step', 'restore')]:.3f} {rounds[1][('step', 'restore')]:.3f}"
+            print(line)
+            if kname == "step" and vname == "new_sorted":
+                print("          " + substep_report(last_counts, got["new"]["substeps"], s.active.numpy()))
+            ok = ok and nonzero > 0 and (same if not dev.is_cuda else worst <= 1e-6)
     return 0 if ok else 1
 
 

@@ -135,22 +135,21 @@ def build(real, ns) -> None:
     def vmax(a: wp.vec3d):
         return wp.max(wp.abs(a[0]), wp.max(wp.abs(a[1]), wp.abs(a[2])))
 
-    @wp.kernel(module=M, enable_backward=False)
-    def step_nuclei(pos: wp.array(dtype=wp.vec3d), vel: wp.array(dtype=wp.vec3d), R: wp.array(dtype=f64),
-                    Rd: wp.array(dtype=f64), Rdd: wp.array(dtype=f64), R0: wp.array(dtype=f64),
-                    pg0: wp.array(dtype=f64), active: wp.array(dtype=wp.int32), hlast: wp.array(dtype=f64),
-                    p_old: wp.array(dtype=f64), p_new: wp.array(dtype=f64), u_s: wp.array(dtype=wp.vec3d),
-                    gp_s: wp.array(dtype=wp.vec3d), om_s: wp.array(dtype=wp.vec3d), a_s: wp.array(dtype=f64),
-                    sigma: wp.array(dtype=f64), L: Liquid, t0: f64, dt: f64, rtol: f64, atol_r: f64, atol_v: f64, cap: int,
-                    ext: wp.array2d(dtype=f64), counters: wp.array(dtype=wp.int32), substeps: wp.array(dtype=wp.int32),
-                    omega: wp.array(dtype=f64)):
+    @wp.func(module=M)
+    def step_one(b: int, pos: wp.array(dtype=wp.vec3d), vel: wp.array(dtype=wp.vec3d), R: wp.array(dtype=f64),
+                 Rd: wp.array(dtype=f64), Rdd: wp.array(dtype=f64), R0: wp.array(dtype=f64),
+                 pg0: wp.array(dtype=f64), active: wp.array(dtype=wp.int32), hlast: wp.array(dtype=f64),
+                 p_old: wp.array(dtype=f64), p_new: wp.array(dtype=f64), u_s: wp.array(dtype=wp.vec3d),
+                 gp_s: wp.array(dtype=wp.vec3d), om_s: wp.array(dtype=wp.vec3d), a_s: wp.array(dtype=f64),
+                 sigma: wp.array(dtype=f64), L: Liquid, t0: f64, dt: f64, rtol: f64, atol_r: f64, atol_v: f64, cap: int,
+                 ext: wp.array2d(dtype=f64), counters: wp.array(dtype=wp.int32), substeps: wp.array(dtype=wp.int32),
+                 omega: wp.array(dtype=f64)):
         """Dormand-Prince 5(4) from t0 to t0 + dt, error norm max over components of |err| / (atol + rtol |y|)
         (R, dR/dt with atol_r and atol_r/h... see NucleiSolver); after ``cap`` tries the rest of the interval
         is taken in 8 uncontrolled steps and counters[0] counts the bubble; counters[2] counts bubbles left with
         a non-finite or non-positive radius.  ext[b] = (t, R) of the largest
         maximum so far, (t, R) of the first minimum after it (t = 0: none yet), 1 once a maximum was seen, the
         number of minima, and the smallest R / R0."""
-        b = wp.tid()
         if active[b] == 0:
             return
         loc = Local()
@@ -299,6 +298,36 @@ def build(real, ns) -> None:
         alc = wp.clamp(a_s[b], f64(0.0), f64(0.5))
         om2 = f64(3.0) * (L.k * pgas + alc * L.rho * L.c * L.c) / (L.rho * y.R * y.R)
         wp.atomic_max(omega, 0, wp.sqrt(om2))
+
+    @wp.kernel(module=M, enable_backward=False)
+    def step_nuclei(pos: wp.array(dtype=wp.vec3d), vel: wp.array(dtype=wp.vec3d), R: wp.array(dtype=f64),
+                    Rd: wp.array(dtype=f64), Rdd: wp.array(dtype=f64), R0: wp.array(dtype=f64),
+                    pg0: wp.array(dtype=f64), active: wp.array(dtype=wp.int32), hlast: wp.array(dtype=f64),
+                    p_old: wp.array(dtype=f64), p_new: wp.array(dtype=f64), u_s: wp.array(dtype=wp.vec3d),
+                    gp_s: wp.array(dtype=wp.vec3d), om_s: wp.array(dtype=wp.vec3d), a_s: wp.array(dtype=f64),
+                    sigma: wp.array(dtype=f64), L: Liquid, t0: f64, dt: f64, rtol: f64, atol_r: f64, atol_v: f64, cap: int,
+                    ext: wp.array2d(dtype=f64), counters: wp.array(dtype=wp.int32), substeps: wp.array(dtype=wp.int32),
+                    omega: wp.array(dtype=f64)):
+        """step_one of nucleus wp.tid() (the solver's launch)."""
+        step_one(wp.tid(), pos, vel, R, Rd, Rdd, R0, pg0, active, hlast, p_old, p_new, u_s, gp_s, om_s, a_s, sigma,
+                 L, t0, dt, rtol, atol_r, atol_v, cap, ext, counters, substeps, omega)
+
+    @wp.kernel(module=M, enable_backward=False)
+    def step_nuclei_sorted(order: wp.array(dtype=wp.int32), pos: wp.array(dtype=wp.vec3d),
+                           vel: wp.array(dtype=wp.vec3d), R: wp.array(dtype=f64), Rd: wp.array(dtype=f64),
+                           Rdd: wp.array(dtype=f64), R0: wp.array(dtype=f64), pg0: wp.array(dtype=f64),
+                           active: wp.array(dtype=wp.int32), hlast: wp.array(dtype=f64), p_old: wp.array(dtype=f64),
+                           p_new: wp.array(dtype=f64), u_s: wp.array(dtype=wp.vec3d), gp_s: wp.array(dtype=wp.vec3d),
+                           om_s: wp.array(dtype=wp.vec3d), a_s: wp.array(dtype=f64), sigma: wp.array(dtype=f64),
+                           L: Liquid, t0: f64, dt: f64, rtol: f64, atol_r: f64, atol_v: f64, cap: int,
+                           ext: wp.array2d(dtype=f64), counters: wp.array(dtype=wp.int32),
+                           substeps: wp.array(dtype=wp.int32), omega: wp.array(dtype=f64)):
+        """step_nuclei with thread t stepping nucleus order[t]: each nucleus computes the same (step_one; the
+        counters and omega are order-free integer adds and float maxima), so any permutation gives the same
+        arrays bit for bit.  An order that groups nuclei of alike sub-step counts lets a warp's threads leave
+        the sub-step loop together (tools/nuclei_kernel_bench.py times it with the last step's counts sorted)."""
+        step_one(order[wp.tid()], pos, vel, R, Rd, Rdd, R0, pg0, active, hlast, p_old, p_new, u_s, gp_s, om_s, a_s,
+                 sigma, L, t0, dt, rtol, atol_r, atol_v, cap, ext, counters, substeps, omega)
 
     @wp.kernel(module=M, enable_backward=False)
     def confine_nuclei(pos: wp.array(dtype=wp.vec3d), vel: wp.array(dtype=wp.vec3d), R: wp.array(dtype=f64),
