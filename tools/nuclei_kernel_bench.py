@@ -5,7 +5,9 @@
 * ``sample``: sample_differences + sample_fluid_sorted (the thread order of the last sort);
 * ``step``: step_nuclei (Dormand-Prince), each launch after a copy of the state it updates in place from a
   snapshot (the copy alone is timed too: ``restore``);
-* ``rows``: deposit_rows; ``gather``: deposit_gather_near (the last deposit's near mask, lb and rows).
+* ``rows``: deposit_rows (the new one packs the rows: DepositRows geo / rec; compared quantity by quantity);
+* ``gather``: deposit_gather_near on the last deposit's near mask and lb, each version on the rows its own
+  deposit_rows made.
 
     python tools/nuclei_kernel_bench.py [--n 256] [--count 1000000] [--device cuda] [--reps 10] [--lead 2]
                                         [--kernel-width 1.0] [--max-stencil 4] [--precision float32]
@@ -154,9 +156,9 @@ def versions(nu, fl, t: float, dt: float):
     reach = int(s.maxima.numpy()[0])
     width = 2 * reach + 1
     (na, _), (_, lb) = s._near, s._lb
-    for name, k in (("old", old), ("new", new)):
-        rows = deposit_rows_alloc(s.capacity, width, dev)
-        for f in ROW_FIELDS:
+    for name, k, alloc in (("old", old, nuclei_stored_kernel.deposit_rows_alloc), ("new", new, deposit_rows_alloc)):
+        rows = alloc(s.capacity, width, dev)
+        for f in (ROW_FIELDS if name == "old" else ("geo", "rec")):  # the entries the kernel does not write: 0
             getattr(rows, f).zero_()
 
         def fill(k=k, rows=rows):
@@ -164,15 +166,28 @@ def versions(nu, fl, t: float, dt: float):
                       inputs=[s.order, s.active, s.pos, s.sigma, s.home, s.znorm, s.vol, s.vrate, s.vacc, s.force,
                               s._lo, s._dx, int(s.cfg.max_stencil), rows])
 
-        out["rows"][name] = (fill, {f: getattr(rows, f) for f in ROW_FIELDS})
+        out["rows"][name] = (fill, (lambda rows=rows: row_fields(rows, width)))
         field = wp.zeros_like(s.field)
 
-        def gather(k=k, field=field):
+        def gather(k=k, field=field, rows=rows):  # each gather reads its own kind's rows (made by fill first)
             wp.launch(k.deposit_gather_near, dim=(nz, ny, nx), device=dev,
-                      inputs=[na, lb, s.gather_rows, s._dx, s._n, reach], outputs=[field])
+                      inputs=[na, lb, rows, s._dx, s._n, reach], outputs=[field])
 
         out["gather"][name] = (gather, {"field": field})
     return out, restore
+
+
+def row_fields(rows, width: int) -> dict:
+    """The DepositRows' quantities by name as numpy arrays, of either layout: the frozen one (an array each) or
+    kernels/nuclei/projection.py's packed geo / rec rows (REC_HEAD columns, then the three kernel tables)."""
+    if not hasattr(rows, "rec"):
+        return {f: getattr(rows, f).numpy() for f in ROW_FIELDS}
+    from gpucav.kernels.nuclei.projection import REC_HEAD
+
+    geo, rec = rows.geo.numpy(), rows.rec.numpy()
+    return {"home": geo[:, 0:3], "span": geo[:, 3:6], "wgt": rec[:, REC_HEAD:].reshape(len(rec), 3, width),
+            "zprod": rec[:, 0], "vol": rec[:, 1], "vrate": rec[:, 2], "vacc": rec[:, 3], "force": rec[:, 4:7],
+            "rdep": rec[:, 7]}
 
 
 def lockstep(x: np.ndarray) -> float:
@@ -247,7 +262,7 @@ def main(argv=None) -> int:
         for vname, (fn, res) in vs.items():
             fn()
             wp.synchronize()
-            got[vname] = {f: arr.numpy() for f, arr in res.items()}
+            got[vname] = res() if callable(res) else {f: arr.numpy() for f, arr in res.items()}
         told = [rd[(kname, "old")] for rd in rounds]
         for vname in vs:
             if vname == "old":

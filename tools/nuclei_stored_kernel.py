@@ -2,7 +2,8 @@
 sample_differences + sample_fluid_sorted, d12e238's deposit_rows / deposit_gather_near, the Dormand-Prince
 step_nuclei), frozen 2026-12-25 (helper nuclei-cubin) as the baseline of tools/nuclei_kernel_bench.py.  The
 solver does not use it.  Each build function is the file's ``build`` verbatim (renamed); the module-level
-DepositRows struct and SCAP / AxisWeights are taken from kernels/nuclei/projection.py (unchanged by the rewrite).
+DepositRows struct and deposit_rows_alloc are copied too (kernels/nuclei/projection.py packs the rows since
+nuclei-cubin); SCAP / AxisWeights come from projection.py (unchanged).
 On an H100 at 7fd63e6 (256^3 float32, 1e6 nuclei; before 44533bf / 0477374): sampling 13.4 ms, deposit gather
 10.7 ms, radial step 3.8 ms, deposit rows 1.0 ms a step.  sm_90 cubin of this copy (tools/nuclei_cubin_report.py
 --stored): sample_fluid_sorted 120 registers and a 520-byte frame, step_nuclei 255 registers + 32 bytes of spill.
@@ -13,9 +14,39 @@ from typing import Any
 
 import warp as wp
 
-from gpucav.kernels.nuclei.projection import SCAP, AxisWeights, DepositRows  # noqa: F401  (used by the copies)
+from gpucav.kernels.nuclei.projection import SCAP, AxisWeights  # noqa: F401  (used by the copies)
 
 f64 = wp.float64
+
+
+@wp.struct
+class DepositRows:
+    """What the deposit gather reads of each nucleus, in gather order (row t = the t-th nucleus of the sort by home
+    cell; deposit_rows fills it): home cell, stencil half-widths S_a, the per-axis kernel values
+    wgt[t, a, m] = g_a(home_a - S_a + m) (m = 0 .. 2 S_a), the normalisers' product Z_0 Z_1 Z_2, the deposited
+    V, dV/dt, d^2V/dt^2, force and radius (3 V / 4 pi)^(1/3).  Per (cell, nucleus) pair the gather then evaluates
+    no exponential, power or half-width: the same numbers as computed per pair before (gauss is a function of the
+    nucleus and the index only), summed in the same order, so the field is bitwise unchanged."""
+
+    home: wp.array(dtype=wp.vec3i)
+    span: wp.array(dtype=wp.vec3i)
+    wgt: wp.array3d(dtype=f64)
+    zprod: wp.array(dtype=f64)
+    vol: wp.array(dtype=f64)
+    vrate: wp.array(dtype=f64)
+    vacc: wp.array(dtype=f64)
+    force: wp.array(dtype=wp.vec3d)
+    rdep: wp.array(dtype=f64)
+
+
+def deposit_rows_alloc(rows: int, width: int, device) -> DepositRows:
+    """A DepositRows of ``rows`` nuclei with kernel tables of ``width`` (>= 2 reach + 1) columns per axis:
+    rows x (88 + 24 width) bytes (width 7: 256 B a nucleus, 2.56 GB for 10^7)."""
+    d = DepositRows()
+    z = lambda dt, shape=rows: wp.empty(shape, dtype=dt, device=device)  # noqa: E731
+    d.home, d.span, d.wgt, d.zprod = z(wp.vec3i), z(wp.vec3i), z(f64, (rows, 3, width)), z(f64)
+    d.vol, d.vrate, d.vacc, d.force, d.rdep = z(f64), z(f64), z(f64), z(wp.vec3d), z(f64)
+    return d
 
 
 @functools.lru_cache(maxsize=None)

@@ -18,33 +18,34 @@ FASTX = 6
 XWeights = wp.types.vector(length=2 * FASTX + 1, dtype=f64)
 
 
+#: DepositRows.rec's columns before the kernel tables: Z_0 Z_1 Z_2, V, dV/dt, d^2V/dt^2, force (3), deposited radius
+REC_HEAD = 8
+
+
 @wp.struct
 class DepositRows:
     """What the deposit gather reads of each nucleus, in gather order (row t = the t-th nucleus of the sort by home
-    cell; deposit_rows fills it): home cell, stencil half-widths S_a, the per-axis kernel values
-    wgt[t, a, m] = g_a(home_a - S_a + m) (m = 0 .. 2 S_a), the normalisers' product Z_0 Z_1 Z_2, the deposited
-    V, dV/dt, d^2V/dt^2, force and radius (3 V / 4 pi)^(1/3).  Per (cell, nucleus) pair the gather then evaluates
-    no exponential, power or half-width: the same numbers as computed per pair before (gauss is a function of the
-    nucleus and the index only), summed in the same order, so the field is bitwise unchanged."""
+    cell; deposit_rows fills it), packed in two rows a nucleus: geo[t] = home cell (3), stencil half-widths S_a (3)
+    and 2 unused ints (32 bytes); rec[t] = the normalisers' product Z_0 Z_1 Z_2, the deposited V, dV/dt,
+    d^2V/dt^2, force (3) and radius (3 V / 4 pi)^(1/3) (REC_HEAD = 8 columns), then the per-axis kernel values
+    g_a(home_a - S_a + m) at column REC_HEAD + a width + m (m = 0 .. 2 S_a).  Per (cell, nucleus) pair the gather
+    then evaluates no exponential, power or half-width: the same numbers as computed per pair before (gauss is a
+    function of the nucleus and the index only), summed in the same order, so the field is bitwise unchanged.
+    The packing (nuclei-cubin, 2026-12-25; one array per quantity before, tools/nuclei_stored_kernel.py) puts what a
+    pair reads into 2-3 cache lines of the nucleus' own instead of ~11 lines of 9 arrays."""
 
-    home: wp.array(dtype=wp.vec3i)
-    span: wp.array(dtype=wp.vec3i)
-    wgt: wp.array3d(dtype=f64)
-    zprod: wp.array(dtype=f64)
-    vol: wp.array(dtype=f64)
-    vrate: wp.array(dtype=f64)
-    vacc: wp.array(dtype=f64)
-    force: wp.array(dtype=wp.vec3d)
-    rdep: wp.array(dtype=f64)
+    geo: wp.array2d(dtype=wp.int32)
+    rec: wp.array2d(dtype=f64)
+    width: int
 
 
 def deposit_rows_alloc(rows: int, width: int, device) -> DepositRows:
     """A DepositRows of ``rows`` nuclei with kernel tables of ``width`` (>= 2 reach + 1) columns per axis:
-    rows x (88 + 24 width) bytes (width 7: 256 B a nucleus, 2.56 GB for 10^7)."""
+    rows x (96 + 24 width) bytes (width 7: 264 B a nucleus, 2.64 GB for 10^7)."""
     d = DepositRows()
-    z = lambda dt, shape=rows: wp.empty(shape, dtype=dt, device=device)  # noqa: E731
-    d.home, d.span, d.wgt, d.zprod = z(wp.vec3i), z(wp.vec3i), z(f64, (rows, 3, width)), z(f64)
-    d.vol, d.vrate, d.vacc, d.force, d.rdep = z(f64), z(f64), z(f64), z(wp.vec3d), z(f64)
+    d.geo = wp.empty((rows, 8), dtype=wp.int32, device=device)
+    d.rec = wp.empty((rows, REC_HEAD + 3 * width), dtype=f64, device=device)
+    d.width = int(width)
     return d
 
 
@@ -337,35 +338,37 @@ def build(real, ns) -> None:
         sig = sigma[b]
         hb = home[b]
         z = znorm[b]
-        sp = wp.vec3i(0, 0, 0)
         for a in range(3):
             s = half_width(sig, dx[a], smax)
-            sp[a] = s
+            rows.geo[t, a] = hb[a]
+            rows.geo[t, 3 + a] = s
+            col = REC_HEAD + a * rows.width
             for m in range(2 * s + 1):
-                rows.wgt[t, a, nonneg(m)] = gauss(hb[a] - s + m, lo[a], dx[a], x[a], sig)
-        rows.home[t] = hb
-        rows.span[t] = sp
-        rows.zprod[t] = z[0] * z[1] * z[2]
+                rows.rec[t, nonneg(col + m)] = gauss(hb[a] - s + m, lo[a], dx[a], x[a], sig)
+        rows.rec[t, 0] = z[0] * z[1] * z[2]
         v = vol[b]
-        rows.vol[t] = v
-        rows.vrate[t] = vrate[b]
-        rows.vacc[t] = vacc[b]
-        rows.force[t] = force[b]
-        rows.rdep[t] = deposited_radius(v)
+        rows.rec[t, 1] = v
+        rows.rec[t, 2] = vrate[b]
+        rows.rec[t, 3] = vacc[b]
+        fb = force[b]
+        rows.rec[t, 4] = fb[0]
+        rows.rec[t, 5] = fb[1]
+        rows.rec[t, 6] = fb[2]
+        rows.rec[t, 7] = deposited_radius(v)
 
     @wp.func(module=M)
-    def axis_share(wgt: wp.array3d(dtype=f64), t: int, ax: int, c: int, hb: int, s: int, n: int):
+    def axis_share(rec: wp.array2d(dtype=f64), t: int, col: int, c: int, hb: int, s: int, n: int):
         """Sum of g over the stencil indices of one axis that fold onto cell c (c itself and its mirrors), from
-        row t's kernel table (column m: index hb - s + m)."""
+        row t's kernel table of that axis (column col + m: index hb - s + m)."""
         acc = f64(0.0)
         if c >= hb - s and c <= hb + s:
-            acc += wgt[t, ax, nonneg(c - hb + s)]
+            acc += rec[t, nonneg(col + c - hb + s)]
         m = -1 - c
         if m >= hb - s and m <= hb + s:
-            acc += wgt[t, ax, nonneg(m - hb + s)]
+            acc += rec[t, nonneg(col + m - hb + s)]
         m = 2 * n - 1 - c
         if m >= hb - s and m <= hb + s:
-            acc += wgt[t, ax, nonneg(m - hb + s)]
+            acc += rec[t, nonneg(col + m - hb + s)]
         return acc
 
     @wp.func(module=M)
@@ -374,18 +377,16 @@ def build(real, ns) -> None:
         """Row t's term of the gather into the whole grid's cell (gk, gj, gi), added to the sums (a, ar, aa,
         rr, fo) (gather_cell and gather_cell_rows: one expression for every gather)."""
         r = nonneg(t)
-        hb = rows.home[r]
-        sp = rows.span[r]
-        gx = axis_share(rows.wgt, r, 0, gi, hb[0], sp[0], n[0])
+        gx = axis_share(rows.rec, r, REC_HEAD, gi, rows.geo[r, 0], rows.geo[r, 3], n[0])
         if gx > f64(0.0):
-            gy = axis_share(rows.wgt, r, 1, gj, hb[1], sp[1], n[1])
-            gz = axis_share(rows.wgt, r, 2, gk, hb[2], sp[2], n[2])
-            e = gx * gy * gz / rows.zprod[r] / cvol
-            a += e * rows.vol[r]
-            ar += e * rows.vrate[r]
-            aa += e * rows.vacc[r]
-            fo = fo + e * rows.force[r]
-            rr += e * rows.rdep[r]
+            gy = axis_share(rows.rec, r, REC_HEAD + rows.width, gj, rows.geo[r, 1], rows.geo[r, 4], n[1])
+            gz = axis_share(rows.rec, r, REC_HEAD + 2 * rows.width, gk, rows.geo[r, 2], rows.geo[r, 5], n[2])
+            e = gx * gy * gz / rows.rec[r, 0] / cvol
+            a += e * rows.rec[r, 1]
+            ar += e * rows.rec[r, 2]
+            aa += e * rows.rec[r, 3]
+            fo = fo + e * wp.vec3d(rows.rec[r, 4], rows.rec[r, 5], rows.rec[r, 6])
+            rr += e * rows.rec[r, 7]
         return a, ar, aa, rr, fo
 
     @wp.func(module=M)
@@ -536,4 +537,4 @@ def build(real, ns) -> None:
     for name, obj in list(locals().items()):
         if name not in ("real", "ns", "M"):
             setattr(ns, name, obj)
-    ns.DepositRows, ns.SCAP = DepositRows, SCAP
+    ns.DepositRows, ns.SCAP, ns.REC_HEAD = DepositRows, SCAP, REC_HEAD
