@@ -5,7 +5,8 @@
 * ``sample``: sample_differences + sample_fluid_sorted (the thread order of the last sort);
 * ``step``: step_nuclei (Dormand-Prince), each launch after a copy of the state it updates in place from a
   snapshot (the copy alone is timed too: ``restore``);
-* ``rows``: deposit_rows (the new one packs the rows: DepositRows geo / rec; compared quantity by quantity);
+* ``rows``: deposit_rows (the new one writes DepositRows' quantity-major geo / rec; compared quantity by
+  quantity);
 * ``gather``: deposit_gather_near on the last deposit's near mask and lb, each version on the rows its own
   deposit_rows made.
 
@@ -178,13 +179,14 @@ def versions(nu, fl, t: float, dt: float):
 
 
 def row_fields(rows, width: int) -> dict:
-    """The DepositRows' quantities by name as numpy arrays, of either layout: the frozen one (an array each) or
-    kernels/nuclei/projection.py's packed geo / rec rows (REC_HEAD columns, then the three kernel tables)."""
+    """The DepositRows' quantities by name as numpy arrays, of either layout: the frozen one (an array each,
+    nucleus-major) or kernels/nuclei/projection.py's quantity-major geo / rec (REC_HEAD rows, then the three kernel
+    tables; transposed here)."""
     if not hasattr(rows, "rec"):
         return {f: getattr(rows, f).numpy() for f in ROW_FIELDS}
     from gpucav.kernels.nuclei.projection import REC_HEAD
 
-    geo, rec = rows.geo.numpy(), rows.rec.numpy()
+    geo, rec = rows.geo.numpy().T, rows.rec.numpy().T
     return {"home": geo[:, 0:3], "span": geo[:, 3:6], "wgt": rec[:, REC_HEAD:].reshape(len(rec), 3, width),
             "zprod": rec[:, 0], "vol": rec[:, 1], "vrate": rec[:, 2], "vacc": rec[:, 3], "force": rec[:, 4:7],
             "rdep": rec[:, 7]}

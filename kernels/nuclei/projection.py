@@ -18,21 +18,23 @@ FASTX = 6
 XWeights = wp.types.vector(length=2 * FASTX + 1, dtype=f64)
 
 
-#: DepositRows.rec's columns before the kernel tables: Z_0 Z_1 Z_2, V, dV/dt, d^2V/dt^2, force (3), deposited radius
+#: DepositRows.rec's rows before the kernel tables: Z_0 Z_1 Z_2, V, dV/dt, d^2V/dt^2, force (3), deposited radius
 REC_HEAD = 8
 
 
 @wp.struct
 class DepositRows:
-    """What the deposit gather reads of each nucleus, in gather order (row t = the t-th nucleus of the sort by home
-    cell; deposit_rows fills it), packed in two rows a nucleus: geo[t] = home cell (3), stencil half-widths S_a (3)
-    and 2 unused ints (32 bytes); rec[t] = the normalisers' product Z_0 Z_1 Z_2, the deposited V, dV/dt,
-    d^2V/dt^2, force (3) and radius (3 V / 4 pi)^(1/3) (REC_HEAD = 8 columns), then the per-axis kernel values
-    g_a(home_a - S_a + m) at column REC_HEAD + a width + m (m = 0 .. 2 S_a).  Per (cell, nucleus) pair the gather
-    then evaluates no exponential, power or half-width: the same numbers as computed per pair before (gauss is a
-    function of the nucleus and the index only), summed in the same order, so the field is bitwise unchanged.
-    The packing (nuclei-cubin, 2026-12-25; one array per quantity before, tools/nuclei_stored_kernel.py) puts what a
-    pair reads into 2-3 cache lines of the nucleus' own instead of ~11 lines of 9 arrays."""
+    """What the deposit gather reads of each nucleus, in gather order (nucleus t = the t-th of the sort by home
+    cell; deposit_rows fills it), quantity-major (t fastest): geo[0..2, t] = home cell, geo[3..5, t] = stencil
+    half-widths S_a; rec[0, t] = the normalisers' product Z_0 Z_1 Z_2, rec[1..3, t] = the deposited V, dV/dt,
+    d^2V/dt^2, rec[4..6, t] = force, rec[7, t] = radius (3 V / 4 pi)^(1/3) (REC_HEAD = 8 rows), then the per-axis
+    kernel values g_a(home_a - S_a + m) at rec[REC_HEAD + a width + m, t] (m = 0 .. 2 S_a).  Per (cell, nucleus)
+    pair the gather then evaluates no exponential, power or half-width: the same numbers as computed per pair
+    before (gauss is a function of the nucleus and the index only), summed in the same order, so the field is
+    bitwise unchanged.  Layout (nuclei-cubin, 2026-12-25; before: wgt[t, a, m] and vec3 arrays,
+    tools/nuclei_stored_kernel.py): the threads of a warp gather neighbouring cells, so at one step of their loops
+    they read nuclei t within a few of each other, and mostly the same table column m: with t fastest each read
+    of a warp falls on one or two cache lines instead of one line per nucleus (the tables' 168-byte rows)."""
 
     geo: wp.array2d(dtype=wp.int32)
     rec: wp.array2d(dtype=f64)
@@ -41,10 +43,10 @@ class DepositRows:
 
 def deposit_rows_alloc(rows: int, width: int, device) -> DepositRows:
     """A DepositRows of ``rows`` nuclei with kernel tables of ``width`` (>= 2 reach + 1) columns per axis:
-    rows x (96 + 24 width) bytes (width 7: 264 B a nucleus, 2.64 GB for 10^7)."""
+    rows x (88 + 24 width) bytes (width 7: 256 B a nucleus, 2.56 GB for 10^7)."""
     d = DepositRows()
-    d.geo = wp.empty((rows, 8), dtype=wp.int32, device=device)
-    d.rec = wp.empty((rows, REC_HEAD + 3 * width), dtype=f64, device=device)
+    d.geo = wp.empty((6, rows), dtype=wp.int32, device=device)
+    d.rec = wp.empty((REC_HEAD + 3 * width, rows), dtype=f64, device=device)
     d.width = int(width)
     return d
 
@@ -340,35 +342,35 @@ def build(real, ns) -> None:
         z = znorm[b]
         for a in range(3):
             s = half_width(sig, dx[a], smax)
-            rows.geo[t, a] = hb[a]
-            rows.geo[t, 3 + a] = s
+            rows.geo[a, t] = hb[a]
+            rows.geo[3 + a, t] = s
             col = REC_HEAD + a * rows.width
             for m in range(2 * s + 1):
-                rows.rec[t, nonneg(col + m)] = gauss(hb[a] - s + m, lo[a], dx[a], x[a], sig)
-        rows.rec[t, 0] = z[0] * z[1] * z[2]
+                rows.rec[nonneg(col + m), t] = gauss(hb[a] - s + m, lo[a], dx[a], x[a], sig)
+        rows.rec[0, t] = z[0] * z[1] * z[2]
         v = vol[b]
-        rows.rec[t, 1] = v
-        rows.rec[t, 2] = vrate[b]
-        rows.rec[t, 3] = vacc[b]
+        rows.rec[1, t] = v
+        rows.rec[2, t] = vrate[b]
+        rows.rec[3, t] = vacc[b]
         fb = force[b]
-        rows.rec[t, 4] = fb[0]
-        rows.rec[t, 5] = fb[1]
-        rows.rec[t, 6] = fb[2]
-        rows.rec[t, 7] = deposited_radius(v)
+        rows.rec[4, t] = fb[0]
+        rows.rec[5, t] = fb[1]
+        rows.rec[6, t] = fb[2]
+        rows.rec[7, t] = deposited_radius(v)
 
     @wp.func(module=M)
     def axis_share(rec: wp.array2d(dtype=f64), t: int, col: int, c: int, hb: int, s: int, n: int):
         """Sum of g over the stencil indices of one axis that fold onto cell c (c itself and its mirrors), from
-        row t's kernel table of that axis (column col + m: index hb - s + m)."""
+        nucleus t's kernel table of that axis (rec[col + m, t]: index hb - s + m)."""
         acc = f64(0.0)
         if c >= hb - s and c <= hb + s:
-            acc += rec[t, nonneg(col + c - hb + s)]
+            acc += rec[nonneg(col + c - hb + s), t]
         m = -1 - c
         if m >= hb - s and m <= hb + s:
-            acc += rec[t, nonneg(col + m - hb + s)]
+            acc += rec[nonneg(col + m - hb + s), t]
         m = 2 * n - 1 - c
         if m >= hb - s and m <= hb + s:
-            acc += rec[t, nonneg(col + m - hb + s)]
+            acc += rec[nonneg(col + m - hb + s), t]
         return acc
 
     @wp.func(module=M)
@@ -377,16 +379,16 @@ def build(real, ns) -> None:
         """Row t's term of the gather into the whole grid's cell (gk, gj, gi), added to the sums (a, ar, aa,
         rr, fo) (gather_cell and gather_cell_rows: one expression for every gather)."""
         r = nonneg(t)
-        gx = axis_share(rows.rec, r, REC_HEAD, gi, rows.geo[r, 0], rows.geo[r, 3], n[0])
+        gx = axis_share(rows.rec, r, REC_HEAD, gi, rows.geo[0, r], rows.geo[3, r], n[0])
         if gx > f64(0.0):
-            gy = axis_share(rows.rec, r, REC_HEAD + rows.width, gj, rows.geo[r, 1], rows.geo[r, 4], n[1])
-            gz = axis_share(rows.rec, r, REC_HEAD + 2 * rows.width, gk, rows.geo[r, 2], rows.geo[r, 5], n[2])
-            e = gx * gy * gz / rows.rec[r, 0] / cvol
-            a += e * rows.rec[r, 1]
-            ar += e * rows.rec[r, 2]
-            aa += e * rows.rec[r, 3]
-            fo = fo + e * wp.vec3d(rows.rec[r, 4], rows.rec[r, 5], rows.rec[r, 6])
-            rr += e * rows.rec[r, 7]
+            gy = axis_share(rows.rec, r, REC_HEAD + rows.width, gj, rows.geo[1, r], rows.geo[4, r], n[1])
+            gz = axis_share(rows.rec, r, REC_HEAD + 2 * rows.width, gk, rows.geo[2, r], rows.geo[5, r], n[2])
+            e = gx * gy * gz / rows.rec[0, r] / cvol
+            a += e * rows.rec[1, r]
+            ar += e * rows.rec[2, r]
+            aa += e * rows.rec[3, r]
+            fo = fo + e * wp.vec3d(rows.rec[4, r], rows.rec[5, r], rows.rec[6, r])
+            rr += e * rows.rec[7, r]
         return a, ar, aa, rr, fo
 
     @wp.func(module=M)
