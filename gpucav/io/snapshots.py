@@ -27,13 +27,13 @@ def _frames(pvd: Path) -> list[tuple[float, Path]]:
 def nuclei_snapshots(run_dir: str | os.PathLike, path: str | os.PathLike, *, panels: int = 6,
                      length_unit: float = 1e-3, unit_name: str = "mm", title: str = "") -> Path | None:
     """Up to ``panels`` frames evenly chosen from the run (t = 0 left out when there are more): nuclei at
-    (r, z) or (x, z), size and colour by radius.  Returns the PNG path, or None without nuclei frames."""
-    import pyvista as pv  # noqa: PLC0415  (optional heavy dependency)
-
+    (r, z) or (x, z), size and colour by radius.  Returns the PNG path, or None without nuclei frames (then
+    pyvista is not imported: a run without VTK output draws its other plots where pyvista is missing)."""
     run = Path(run_dir)
     nuc = _frames(run / "nuclei.pvd")
-    if not nuc:
+    if not nuc:  # no VTK frames (e.g. output.vtk_frames=0 where pyvista is missing): nothing to draw
         return None
+    import pyvista as pv  # noqa: PLC0415  (optional heavy dependency, needed only to read the frames)
     fluid = dict(_frames(run / "fluid.pvd"))
     if len(nuc) > panels:
         pick = np.unique(np.linspace(1, len(nuc) - 1, panels).round().astype(int))
