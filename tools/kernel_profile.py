@@ -2,10 +2,16 @@
 dominates a slow run.
 
     python tools/kernel_profile.py CASE [--param name=value ...] [--set a.b=value ...] [--steps 10] [--warm 5]
+                                   [--restart CHECKPOINT]
 
 Builds the case's Simulation on CUDA (outputs off), takes ``--warm`` coupled steps (compilation, first-touch),
 then times ``--steps`` steps with ``wp.timing_begin(cuda_filter=wp.TIMING_ALL)`` and prints the wall time per
-step, the recorded device time per step and the kernels / copies sorted by their time per step.
+step, the recorded device time per step and the kernels / copies sorted by their time per step.  A wall time
+well above the device time means the host (Python, launches, the per-step reads that wait for the device: the
+memcpy DtoH rows) holds the step.  ``--restart`` loads a run's checkpoint first (the same case options as the
+run), to profile a late state, e.g. a cavitating jet whose nuclei have grown; with nuclei the largest and the
+mean sub-step count per flow step and the deposit reach are printed (the nuclei step kernel lasts as long as its
+slowest bubble).
 
 First use (H200, 2026-12-25, 9886009): fig08_submerged_jet 3D at 24 cells per D (17.7M cells) took 60 ms per
 step, 49 ms of it in add_viscous_divergence (fixed in 1da92f7: compile-time N and D).
@@ -77,11 +83,18 @@ def main(argv=None) -> int:
     ap.add_argument("--warm", type=int, default=5)
     ap.add_argument("--top", type=int, default=25)
     ap.add_argument("--device", default="cuda", help="cuda (cpu only checks the script: nothing is timed there)")
+    ap.add_argument("--restart", default=None, metavar="CHECKPOINT", help="start from this checkpoint of the case")
     a = ap.parse_args(argv)
 
     import warp as wp
 
     sim = quiet_simulation(a, a.device)
+    if a.restart:
+        from gpucav.io import h5
+
+        state, _ = h5.read_checkpoint(a.restart)
+        sim.load_state_dict(state)
+        print(f"from {a.restart}: t = {sim.t:.6e} s, step {sim.step_count}")
 
     def steps(n: int) -> None:
         for _ in range(n):
@@ -109,7 +122,24 @@ def main(argv=None) -> int:
           f"{total:.2f} ms per step ({a.steps} steps after {a.warm})")
     for name, (count, ms) in sorted(agg.items(), key=lambda kv: -kv[1][1])[:a.top]:
         print(f"  {ms / a.steps:9.3f} ms  {count / a.steps:5.1f} x  {name}")
+    nuclei_stats(sim)
     return 0
+
+
+def nuclei_stats(sim) -> None:
+    """The last flow step's sub-steps per bubble (largest, mean over the active ones) and the deposit reach."""
+    import numpy as np
+
+    solver = getattr(getattr(sim, "nuclei", None), "solver", None)
+    if solver is None or not hasattr(solver, "substeps"):
+        return
+    act = solver.active.numpy().astype(bool)
+    if not act.any():
+        return
+    ss, R = solver.substeps.numpy()[act], solver.R.numpy()[act]
+    print(f"nuclei: {int(act.sum())} active, sub-steps in the last flow step: max {int(ss.max())}, mean {ss.mean():.2f}, "
+          f"99.9th percentile {np.percentile(ss, 99.9):.0f}; deposit reach {int(solver.maxima.numpy()[0])} cells; "
+          f"R max {R.max():.3e} m")
 
 
 if __name__ == "__main__":
