@@ -1,8 +1,8 @@
 #!/usr/bin/env python3
 """Figs. 32-35 study: one BEM phase, then the coupled fluid + VS coating run for several layer thicknesses.
 
-    python tools/fig32_35_study.py OUT [--thickness 100e-6,50e-6,25e-6] [--param k=v ...] [--samples 60000]
-                                       [--device cpu|cuda] [--synthetic] [--stage bem|coupled|all]
+    python tools/fig32_35_study.py OUT [--thickness 100e-6,50e-6,25e-6] [--param k=v ...] [--set a.b=v ...]
+                                       [--samples 60000] [--device cpu|cuda] [--synthetic] [--stage bem|coupled|all]
 
 Why a tool: the BEM phase of cases/fig32_35_coupled.py (growth and collapse of the Fig. 31 bubble, ~2.7 ms,
 ~1500 BEM steps, ~10 min of one CPU core) does not depend on the coating, and the coating does not step
@@ -97,6 +97,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--thickness", default="100e-6,50e-6,25e-6")
     ap.add_argument("--param", action="append", default=[], metavar="NAME=VALUE",
                     help="more fig32_35_coupled parameters (cells, t_after, nodes, coating_cell, width)")
+    ap.add_argument("--set", dest="sets", action="append", default=[], metavar="A.B=VALUE",
+                    help="more case overrides of the coupled runs, e.g. output.vtk_frames=0 where pyvista is missing")
     ap.add_argument("--samples", type=int, default=60000, help="output.samples of the coupled runs")
     ap.add_argument("--margin", type=float, default=5e-6, help="stop the BEM stage this long before the hand-off")
     ap.add_argument("--device", default="cpu")
@@ -112,7 +114,7 @@ def main(argv: list[str] | None = None) -> int:
     runs, synth = [], []
     for h in (float(x) for x in a.thickness.split(",")):
         p = {**params, "thickness": repr(h)}
-        sets = {"output.samples": str(a.samples)}
+        sets = {**cases.parse_sets(a.sets), "output.samples": str(a.samples)}
         case = cases.build(CASE, sets, p)
         path = a.out / f"seed_h{_um(h)}um.h5"
         seed(ckpt, case, device, path)
