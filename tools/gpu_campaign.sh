@@ -2,7 +2,7 @@
 # One device call's campaign of named steps within a time budget (run ON the GPU machine after
 # `. .gpu/install-on-device`).  Each step logs to $OUT/<name>.log (rc and seconds printed); a step is
 # skipped when less than its own limit + 5 s of BUDGET is left.  Usage:
-#   BUDGET=570 bash tools/gpu_campaign.sh A      (A .. L: see the case block below)
+#   BUDGET=570 bash tools/gpu_campaign.sh A      (A .. W: see the case block below)
 set -u
 OUT=${OUT:-/tmp/gpucav-out}; mkdir -p "$OUT"
 export PYTHONUNBUFFERED=1
@@ -25,6 +25,15 @@ step() {  # step NAME LIMIT cmd...
 G="python3 -m gpucav.cli"
 PTALL="python3 -m pytest -q -m gpu -p no:cacheprovider --tb=short -rf"  # every failure reported
 PT="$PTALL --maxfail=4"  # A, B, C stop after the 4th
+R13=/tmp/runs/fig13_3d24
+ARGS13="--param dim3=true --param cells_per_d=24 --param half_width=4 --param host_density=3e12 --param sigma=0.3 --param t_flow=20 --param rms_after=10 --param events_after=13 --param precision=float32 --set output.checkpoints=5"
+post13() {  # after R's run: Figs. 11-12 from its checkpoints (no VTK here) and the kernel times of a late state
+  [[ -f $R13/summary.json ]] || return 0
+  [[ -f $R13/nuclei_checkpoints.png ]] || TAIL=3 step snap13 100 python3 tools/fig13_nuclei_snapshots.py $R13 $R13/nuclei_checkpoints.png --device cuda
+  local ck; ck=$(ls $R13/checkpoints/ckpt_0004.h5 $R13/checkpoints/wall_limit.h5 2>/dev/null | head -1)
+  [[ -n $ck && ! -f $R13/kprof13.log ]] && TAIL=30 step kprof13 90 python3 tools/kernel_profile.py fig13_cavitating_jet $ARGS13 --restart "$ck" --steps 10 --warm 3 && cp "$OUT/kprof13.log" $R13/kprof13.log
+  return 0
+}
 case ${1:-A} in
 A)
   TAIL=14 step par_coating 200 $PT tests/test_gpu_parity_coating.py
@@ -152,9 +161,15 @@ Q)  # next session first: the restructured viscous kernels (42c4ac0) timed again
   WL=${WL:-330}
   TAIL=6 step fig08_3d $((WL + 60)) $G run fig08_submerged_jet --device cuda --no-progress --set output.vtk_frames=0 --out /tmp/runs/fig08_3d --wall-limit "$WL" $JET08 ${RESTART08:+--restart "$RESTART08"}
   ;;
-R)  # the cavitating jet at the submerged-jet resolution (issue 14): 24 cells/D, +-4 D, 1.2e5 nuclei and the twin
-  WL=${WL:-500}
-  TAIL=12 step fig13_3d24 $((WL + 60)) $G run fig13_cavitating_jet --device cuda --no-progress --set output.vtk_frames=0 --out /tmp/runs/fig13_3d24 --wall-limit "$WL" --param dim3=true --param cells_per_d=24 --param half_width=4 --param host_density=3e12 --param sigma=0.3 --param t_flow=20 --param rms_after=10 --param events_after=13 --param precision=float32 ${RESTART13:+--restart "$RESTART13"}
+R)  # the cavitating jet at the submerged-jet resolution (issue 14): 24 cells/D, +-4 D, 1.2e5 nuclei and the twin,
+    # 100 us (~36k steps at ~27 ms on the H100).  Call 1 from t = 0 (BUDGET=590 WL=480: a fresh machine compiles
+    # first, so the step keeps 90 s over its wall limit); call 2 (BUDGET=590 WL=500) with
+    # RESTART13=/tmp/runs/fig13_3d24/checkpoints/wall_limit.h5 finishes it (exit code 4 = not yet: a third call
+    # the same way).  Checkpoints every 16.7 us (5 + final); once the run is done (summary.json: the run step is skipped then),
+    # post13 draws Figs. 11-12 from them and times the kernels of a late state, here or at the start of V
+  WL=${WL:-480}
+  [[ -f $R13/summary.json ]] || TAIL=12 step fig13_3d24 $((WL + 90)) $G run fig13_cavitating_jet --device cuda --no-progress --set output.vtk_frames=0 --out $R13 --wall-limit "$WL" $ARGS13 ${RESTART13:+--restart "$RESTART13"}
+  post13
   ;;
 S)  # session 10 first: session 9's kernels on CUDA. The viscous rewrite (0a109af..a2ca70e: flat views, 64 registers)
     # timed against the per-axis and the stored-gradient kernels on one card, the jet's kernel profile, then the
@@ -177,8 +192,38 @@ T)  # issue 13: the 3D jet at 24 cells/D with the liquid's sound speed lowered t
   WL=${WL:-500}
   TAIL=6 step fig08_3d_c500 $((WL + 60)) $G run fig08_submerged_jet --device cuda --no-progress --set output.vtk_frames=0 --set "fluid.probes.points=$PTS" --out /tmp/runs/fig08_3d_c500 --wall-limit "$WL" $JET08C ${RESTART08C:+--restart "$RESTART08C"}
   ;;
+V)  # issues 14 / 16 / 15, one call (BUDGET=590; steps done in an earlier V call are skipped): R's post13 if it
+    # did not fit there (~150 s), the 3D cleaning demo (--param full3d=true, ~11k steps, ~130 s), the Figs. 32-35
+    # chain at paper resolution (512^2 r-z fluid, 2.5 um MPM cells, 100 um VS layer, float64: ~5k fluid steps,
+    # ~170 s; the BEM stage comes from .gpu/fig32_bem when carried, else it runs here first, ~60 s of host CPU),
+    # the O'Neill sphere at 10 cells per radius at this commit (~100 s: the loads over O'Neill's)
+  post13
+  [[ -f /tmp/runs/demo3d/summary.json ]] || TAIL=40 step demo3d 200 $G run cleaning_demo --device cuda --no-progress --set output.vtk_frames=0 --set output.checkpoints=4 --out /tmp/runs/demo3d --param full3d=true
+  [[ -f /tmp/runs/demo3d/summary.json && ! -f /tmp/runs/demo3d/slices.png ]] && TAIL=3 step demo3d_slices 60 python3 tools/checkpoint_slices.py /tmp/runs/demo3d /tmp/runs/demo3d/slices.png --device cuda
+  F32=/tmp/runs/fig32_35_gpu; mkdir -p $F32
+  [[ -f .gpu/fig32_bem/bem/checkpoints/final.h5 && ! -d $F32/bem ]] && cp -r .gpu/fig32_bem/bem $F32/
+  [[ -f $F32/h100um/summary.json ]] || TAIL=12 step fig32_h100 240 python3 tools/fig32_35_study.py $F32 --device cuda --thickness 100e-6 --param cells=512 --param coating_cell=2.5e-6 --set output.vtk_frames=0
+  [[ -f /tmp/runs/oneill10.log ]] || { TAIL=3 step oneill10 150 python3 -c "import sys; sys.path.insert(0, 'tests'); from test_particles_oneill import sphere_in_shear; print(sphere_in_shear(10, box_radii=20.0, device='cuda:0'))" && cp "$OUT/oneill10.log" /tmp/runs/oneill10.log; }
+  ;;
+W)  # issue 15: one bubble-particle run per call in 3D at 16 cells across the 13 um cube (cell 0.8 um, 454k-543k
+    # cells, float64, 12 us: ~76k steps (12 190 at 5 um cells on the CPU, x 5 / 0.8) at ~4.5-5 ms, held by the
+    # body's host-side step, 3.4 ms in `gpucav bench particles`: ~350-400 s): P=fig21 (d = 5 um),
+    # P=fig23 (d = 20 um), P=fig26_s20 / fig26_s25 (d = 10 um, standoff 20 / 25 um).  WL=450 leaves it one call;
+    # if it stops at the wall limit (exit 4), RESTARTP=/tmp/runs/$P/checkpoints/wall_limit.h5 continues it
+  P=${P:-fig21}
+  case $P in
+    fig21) PC="fig21_particle_d5" PA="" ;;
+    fig23) PC="fig23_particle_d20" PA="" ;;
+    fig26_s20) PC="fig26_standoff" PA="--param standoff=20e-6" ;;
+    fig26_s25) PC="fig26_standoff" PA="--param standoff=25e-6" ;;
+    *) echo "W: unknown P=$P (fig21, fig23, fig26_s20, fig26_s25)"; PC="" ;;
+  esac
+  WL=${WL:-450}
+  [[ -n $PC && ! -f /tmp/runs/$P/summary.json ]] && TAIL=40 step "$P" $((WL + 90)) $G run $PC --device cuda --no-progress --set output.vtk_frames=0 --set output.checkpoints=6 --out /tmp/runs/$P --wall-limit "$WL" --param cell=0.8e-6 $PA ${RESTARTP:+--restart "$RESTARTP"}
+  [[ -f /tmp/runs/$P/summary.json ]] && TAIL=3 step "${P}_slices" 90 python3 tools/checkpoint_slices.py /tmp/runs/$P /tmp/runs/$P/slices.png --device cuda
+  ;;
 esac
 # every log and run summary in one file (the device returns at most 8 files)
-(cd /tmp && tar -czf "$OUT/camp_${1:-A}.tgz" $(cd /tmp; ls -d runs/*/summary.json runs/*/headline.json runs/*/case.json runs/fig07_study/*.json runs/fig07_study/wall_load_512.h5 runs/*/*.png runs/fig08_3d/series.h5 runs/fig08_3d_c500/series.h5 runs/fig13_3d/series.h5 runs/fig13_3d/wall_events.h5 runs/fig13_3d24/series.h5 runs/fig13_3d24/wall_events.h5 2>/dev/null) -C "$OUT" $(cd "$OUT"; ls *.log *.json 2>/dev/null)) 2>/dev/null
+(cd /tmp && tar -czf "$OUT/camp_${1:-A}.tgz" $(cd /tmp; ls -d runs/*/summary.json runs/*/headline.json runs/*/case.json runs/fig07_study/*.json runs/fig07_study/wall_load_512.h5 runs/*/*.png runs/fig08_3d/series.h5 runs/fig08_3d_c500/series.h5 runs/fig13_3d/series.h5 runs/fig13_3d/wall_events.h5 runs/fig13_3d24/series.h5 runs/fig13_3d24/wall_events.h5 runs/fig32_35_gpu/*.png runs/fig32_35_gpu/h*/summary.json runs/fig32_35_gpu/h*/*.png runs/fig32_35_gpu/h*/series.h5 runs/*/report.md runs/fig13_3d24/kprof13.log runs/oneill10.log runs/fig2[136]*/series.h5 runs/demo3d/series.h5 2>/dev/null) -C "$OUT" $(cd "$OUT"; ls *.log *.json 2>/dev/null)) 2>/dev/null
 echo "campaign ${1:-A} done in $(( $(date +%s) - T0 )) s"
 exit 0
