@@ -202,7 +202,9 @@ V)  # issues 14 / 16 / 15, one call (BUDGET=590; steps done in an earlier V call
   [[ -f /tmp/runs/demo3d/summary.json && ! -f /tmp/runs/demo3d/slices.png ]] && TAIL=3 step demo3d_slices 60 python3 tools/checkpoint_slices.py /tmp/runs/demo3d /tmp/runs/demo3d/slices.png --device cuda
   F32=/tmp/runs/fig32_35_gpu; mkdir -p $F32
   [[ -f .gpu/fig32_bem/bem/checkpoints/final.h5 && ! -d $F32/bem ]] && cp -r .gpu/fig32_bem/bem $F32/
-  [[ -f $F32/h100um/summary.json ]] || TAIL=12 step fig32_h100 240 python3 tools/fig32_35_study.py $F32 --device cuda --thickness 100e-6 --param cells=512 --param coating_cell=2.5e-6 --set output.vtk_frames=0
+  # F32T=50e-6 (or 25e-6) in a later call: the next layer (~170 s each; the tool skips a thickness whose run has a
+  # summary and reuses the BEM stage; the figure then holds every finished thickness)
+  TAIL=12 step fig32 240 python3 tools/fig32_35_study.py $F32 --device cuda --thickness ${F32T:-100e-6} --param cells=512 --param coating_cell=2.5e-6 --set output.vtk_frames=0
   [[ -f /tmp/runs/oneill10.log ]] || { TAIL=3 step oneill10 150 python3 -c "import sys; sys.path.insert(0, 'tests'); from test_particles_oneill import sphere_in_shear; print(sphere_in_shear(10, box_radii=20.0, device='cuda:0'))" && cp "$OUT/oneill10.log" /tmp/runs/oneill10.log; }
   ;;
 W)  # issue 15: one bubble-particle run per call in 3D at 16 cells across the 13 um cube (cell 0.8 um, 454k-543k
