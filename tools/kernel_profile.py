@@ -11,7 +11,7 @@ well above the device time means the host (Python, launches, the per-step reads 
 memcpy DtoH rows) holds the step.  ``--restart`` loads a run's checkpoint first (the same case options as the
 run), to profile a late state, e.g. a cavitating jet whose nuclei have grown; with nuclei the largest and the
 mean sub-step count per flow step and the deposit reach are printed (the nuclei step kernel lasts as long as its
-slowest bubble).
+slowest bubble); last, every module's step limit at the final state (which one sets dt).
 
 First use (H200, 2026-12-25, 9886009): fig08_submerged_jet 3D at 24 cells per D (17.7M cells) took 60 ms per
 step, 49 ms of it in add_viscous_divergence (fixed in 1da92f7: compile-time N and D).
@@ -123,6 +123,8 @@ def main(argv=None) -> int:
     for name, (count, ms) in sorted(agg.items(), key=lambda kv: -kv[1][1])[:a.top]:
         print(f"  {ms / a.steps:9.3f} ms  {count / a.steps:5.1f} x  {name}")
     nuclei_stats(sim)
+    limits = ", ".join(f"{type(m).__name__} {m.max_dt(sim.t):.3e} s" for m in sim.active())
+    print(f"step limits at t = {sim.t:.6e} s: {limits}")
     return 0
 
 
