@@ -1,8 +1,8 @@
 """Figs. 11-12 of a fig13_cavitating_jet run from its checkpoints alone (no VTK frames, no pyvista: the GPU
 machine).  One column per checkpoint (periodic ckpt_*.h5, wall_limit.h5, final.h5; sorted by time, one per time):
 
-* top row (Fig. 11): side view (x, z) of the nuclei in the slab |y| <= ``--slab`` around the jet axis, size and
-  colour by radius, over the azimuthal vorticity omega_y = du_x/dz - du_z/dx of the with-nuclei fluid on the
+* top row (Fig. 11): side view (x, z) of the nuclei in the slab |y| <= ``--slab`` around the jet axis, colour by
+  radius, dots (nuclei grown past 2 R0 drawn larger), over the azimuthal vorticity omega_y = du_x/dz - du_z/dx of the with-nuclei fluid on the
   cell plane nearest y = 0 (``--no-vorticity``: nuclei only, no simulation is built);
 * bottom row (Fig. 12): the wall seen from the nozzle, nuclei within ``--wall-band`` of the wall over the
   instantaneous wall-pressure map of the with-nuclei run (the checkpoint's fluid/wall_p).
@@ -54,7 +54,8 @@ def pick(items: list, panels: int) -> list:
 def nuclei_of(path: Path) -> dict[str, np.ndarray]:
     with h5py.File(path, "r") as f:
         act = f["nuclei/active"][()].astype(bool)
-        out = {"pos": f["nuclei/pos"][()][act], "R": f["nuclei/R"][()][act], "t": float(f["sim/t"][()])}
+        out = {"pos": f["nuclei/pos"][()][act], "R": f["nuclei/R"][()][act], "R0": f["nuclei/R0"][()][act],
+               "t": float(f["sim/t"][()])}
         out["wall_p"] = f["fluid/wall_p"][()] if "fluid/wall_p" in f else None
         out["case"] = json.loads(f.attrs["case"])
     return out
@@ -116,10 +117,15 @@ def main(argv=None) -> int:
     vmax = float(np.percentile(r_all, 99.5)) if r_all.size else 1.0
     mm = 1e3
     n = len(snaps)
+
+    def size(r: np.ndarray, r0: np.ndarray) -> np.ndarray:  # marker area [pt^2]: dots for a dense cloud, and
+        # nuclei grown past twice their equilibrium radius drawn larger
+        return 0.03 + 12.0 * min(1.0, 2000.0 / max(len(r), 1)) * (r / vmax) ** 2 + 8.0 * (r > 2.0 * r0) * np.minimum(r / vmax, 1.0)
+
     fig, ax = plt.subplots(2, n, figsize=(3.3 * n, 7.2), squeeze=False, layout="constrained")
     sc = None
     for c, ((_t, path), s) in enumerate(zip(items, snaps)):
-        p, R = s["pos"], s["R"]
+        p, R, R0 = s["pos"], s["R"], s["R0"]
         top, bot = ax[0, c], ax[1, c]
         if vort is not None:
             om = vort(path)
@@ -128,7 +134,7 @@ def main(argv=None) -> int:
                            alpha=0.6, rasterized=True)
         sel = np.abs(p[:, 1]) <= a.slab
         o = np.argsort(R[sel])
-        sc = top.scatter(p[sel][o, 0] * mm, p[sel][o, 2] * mm, c=R[sel][o] * 1e6, s=0.2 + 20 * (R[sel][o] / vmax) ** 2,
+        sc = top.scatter(p[sel][o, 0] * mm, p[sel][o, 2] * mm, c=R[sel][o] * 1e6, s=size(R[sel][o], R0[sel][o]),
                          cmap="viridis", vmin=0.0, vmax=vmax * 1e6, linewidths=0)
         top.set_xlim(x0 * mm, x1 * mm), top.set_ylim(z0 * mm, z1 * mm), top.set_aspect("equal")
         top.set_title(f"t = {s['t'] * 1e6:.2f} us: {sel.sum()} of {len(R)} nuclei\nin |y| <= {a.slab * mm:g} mm",
@@ -140,15 +146,15 @@ def main(argv=None) -> int:
             fig.colorbar(im, ax=bot, label="wall pressure [MPa]", shrink=0.8)
         near = p[:, 2] >= z1 - a.wall_band
         o = np.argsort(R[near])
-        bot.scatter(p[near][o, 0] * mm, p[near][o, 1] * mm, c=R[near][o] * 1e6, s=0.2 + 20 * (R[near][o] / vmax) ** 2,
+        bot.scatter(p[near][o, 0] * mm, p[near][o, 1] * mm, c=R[near][o] * 1e6, s=size(R[near][o], R0[near][o]),
                     cmap="viridis", vmin=0.0, vmax=vmax * 1e6, linewidths=0)
         bot.set_xlim(x0 * mm, x1 * mm), bot.set_ylim(y0 * mm, y1 * mm), bot.set_aspect("equal")
         bot.set_title(f"{near.sum()} nuclei within {a.wall_band * mm:g} mm\nof the wall", fontsize=8)
         bot.set_xlabel("x [mm]"), bot.set_ylabel("y [mm]")
     if sc is not None:
         fig.colorbar(sc, ax=ax[0, :].tolist(), label="nucleus radius R [um]", shrink=0.8)
-    fig.suptitle(a.title or "fig13_cavitating_jet from its checkpoints: nuclei by radius over omega_y (top, Fig. 11) "
-                 "and near the wall over the wall pressure (bottom, Fig. 12)", fontsize=9)
+    fig.suptitle(a.title or "fig13_cavitating_jet from its checkpoints: nuclei by radius over omega_y (top, Fig. 11),\n"
+                 "near the wall over the wall pressure (bottom, Fig. 12)", fontsize=9)
     fig.savefig(a.out, dpi=100)
     times = ", ".join(f"{s['t'] * 1e6:.2f}" for s in snaps)
     print(f"wrote {a.out} ({n} checkpoints: t = {times} us)")
