@@ -14,8 +14,15 @@ The state is the bench's (gpucav/benches/nuclei.py bench_case, CPU, after ``--le
 count gives the density of 10^6 nuclei on 256^3 (0.48 a cell in the central half).  Lanes: cells with the near
 mask set, and within them the lanes whose nucleus range is not yet exhausted; each lane reads its own kernel
 table column (direct hit only: mirror terms at the faces are left out).  Pure numpy, minutes at 32^3.
-First result (32^3, 1966 nuclei, 2026-12-25): lines per warp pair-step old 33.2, packed 58.8, quantity-major 25.3
-(the three table reads 13.0 -> 8.5); 10.6 active lanes and 4.2 distinct nuclei per warp pair-step.
+It also models a flat loop, which was tried and not kept. In that loop each pass of a lane takes its next
+nucleus or moves to the next row of cells, so the lanes wait for the slowest lane's total, not for every row's
+slowest lane.
+
+First result (32^3, 1966 nuclei, 2026-12-25), nested loops (the kernel's): per warp pair-step old 33.2 lines,
+packed 58.8, quantity-major 25.3 (the three table reads 13.0 -> 8.5); 10.6 active lanes and 4.2 distinct nuclei
+per warp pair-step.  Flat loop: 61276 pair passes instead of 63406 (11.0 active lanes), but 75.8 lines a pass
+(quantity-major): the lanes drift to different rows, and their reads scatter.  In all that is 4.65e6 lines
+against the nested loops' 1.61e6, so the flat loop was dropped.
 """
 from __future__ import annotations
 
@@ -75,7 +82,9 @@ def main(argv=None) -> int:
     sp = s.gather_rows.geo.numpy()[3:6].T.astype(np.int64)  # each gather row's half-widths (deposit_rows)
     nx, ny, nz = s.grid.cells
     tot: dict[str, float] = {}
+    flat: dict[str, float] = {}
     steps = lanes = distinct = 0
+    fsteps = fpair_steps = 0
     for k in range(nz):
         for j in range(ny):
             for i0 in range(0, nx, 32):
@@ -83,6 +92,34 @@ def main(argv=None) -> int:
                 ii = ii[near[k, j, ii] != 0]
                 if not ii.size:
                     continue
+                # the flat loop (tried, not kept): lane by lane, its passes in order -- a nucleus t, or -1 for a
+                # pass that moves to the next row of cells
+                seqs = []
+                for lane in ii:
+                    seq = []
+                    for kk in range(max(k - reach, 0), min(k + reach, nz - 1) + 1):
+                        for jj in range(max(j - reach, 0), min(j + reach, ny - 1) + 1):
+                            if seq or kk != max(k - reach, 0) or jj != max(j - reach, 0):
+                                seq.append(-1)
+                            row = (kk * ny + jj) * nx
+                            seq.extend(range(int(lb[row + max(lane - reach, 0)]),
+                                             int(lb[row + min(lane + reach, nx - 1) + 1])))
+                    seqs.append(seq)
+                width_w = max(len(x) for x in seqs)
+                grid = np.full((len(ii), width_w), -1, dtype=np.int64)
+                for r, x in enumerate(seqs):
+                    grid[r, :len(x)] = x
+                fsteps += width_w
+                for q in range(width_w):
+                    act = grid[:, q] >= 0
+                    if not act.any():
+                        continue
+                    fpair_steps += 1
+                    tt, ci = grid[act, q], ii[act]
+                    h, hs = home[tt], sp[tt]
+                    cols = (ci - h[:, 0] + hs[:, 0], j - h[:, 1] + hs[:, 1], k - h[:, 2] + hs[:, 2])
+                    for key, v in pair_lines(tt, cols, s.capacity, width).items():
+                        flat[key] = flat.get(key, 0) + v
                 for kk in range(max(k - reach, 0), min(k + reach, nz - 1) + 1):
                     for jj in range(max(j - reach, 0), min(j + reach, ny - 1) + 1):
                         row = (kk * ny + jj) * nx
@@ -101,9 +138,14 @@ def main(argv=None) -> int:
     if not steps:
         print("no (cell, nucleus) pairs")
         return 1
-    print(f"{a.n}^3, {int(s.active.numpy().sum())} nuclei, reach {reach}: {steps} warp pair-steps, "
-          f"{lanes / steps:.1f} active lanes and {distinct / steps:.1f} distinct nuclei each; 128-byte lines a warp "
-          "pair-step (17 reads): " + ", ".join(f"{k} {v / steps:.1f}" for k, v in tot.items()))
+    print(f"{a.n}^3, {int(s.active.numpy().sum())} nuclei, reach {reach}: {lanes} (cell, nucleus) pairs")
+    print(f"nested loops (the kernel's): {steps} warp pair-steps, {lanes / steps:.1f} active lanes and "
+          f"{distinct / steps:.1f} distinct nuclei each; 128-byte lines a warp pair-step (17 reads): "
+          + ", ".join(f"{k} {v / steps:.1f}" for k, v in tot.items())
+          + "; lines in all: " + ", ".join(f"{k} {v:.3g}" for k, v in tot.items()))
+    print(f"flat loop (tried, not kept): {fsteps} warp passes ({fpair_steps} with a pair), {lanes / fpair_steps:.1f} active "
+          "lanes a pair pass; lines a pair pass: " + ", ".join(f"{k} {v / fpair_steps:.1f}" for k, v in flat.items())
+          + "; lines in all: " + ", ".join(f"{k} {v:.3g}" for k, v in flat.items()))
     return 0
 
 

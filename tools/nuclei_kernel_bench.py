@@ -230,12 +230,12 @@ def main(argv=None) -> int:
     fl, nu, t = build(a)
     dt = min(fl.max_dt(t), nu.max_dt(t))
     kernels, restore = versions(nu, fl, t, dt)
-    if a.only:
-        kernels = {k: v for k, v in kernels.items() if k in a.only.split(",")}
-    for vs in kernels.values():  # compile (first launch) outside the timings
-        for fn, _ in vs.values():
+    for vs in kernels.values():  # compile (first launch) outside the timings; every kernel once (the gathers read
+        for fn, _ in vs.values():  # the rows that their deposit_rows made)
             fn()
     wp.synchronize()
+    if a.only:
+        kernels = {k: v for k, v in kernels.items() if k in a.only.split(",")}
     s = nu.solver
     active = int(s.active.numpy().sum())
     dev = wp.get_device(s.device)
