@@ -90,7 +90,8 @@ class ParticlesModule:
                                       viscous=bool(case.fluid.viscous and self.cfg.coupling.viscous_traction),
                                       wall_axis=self.wall_axis,
                                       wall_position=self.cfg.wall_position if self.cfg.wall else None,
-                                      mirrors=self._mirrors(fluid), ramp_time=self.cfg.coupling.ramp_time)
+                                      mirrors=self._mirrors(fluid), ramp_time=self.cfg.coupling.ramp_time,
+                                      inset=self.cfg.coupling.inset)
         self.coupling.update_bodies(self.bodies)
         self.coupling.install()
         self.F, self.M = self._loads(0.0)

@@ -18,6 +18,18 @@ point inside, with the velocity gradient reflected (M G M, M the reflection), so
 second measure of the same load: the reaction of the Brinkman forcing summed over the cells (exact in a
 steady state, whatever the surface probes see), with the mirrored half added for a body centred on a
 symmetry plane.  This file knows no Case.
+
+Where the forced body's surface sits (``inset``): chi = clamp(1/2 - d/h - inset, 0, 1) reaches 0 at d = (1/2 -
+inset) h.  The penalty rate chi / eta is ~15 chi times the viscous rate nu / h^2 at the default eta (the first
+viscous CFL-0.4 step, nu eta / h^2 = 1/15), so nearly every cell with chi > 0 is held at the body's velocity:
+in an inertial flow the rigid region is about the union of those cells, which inset 1/2 makes the nominal
+body (accelerating liquid 1 + C_m = 1.454 vs 1.5 at 6 cells per radius; inset -0.26: 1.727), but the
+no-slip surface of a viscous flow sits at the centres of the outermost forced cells (the velocity is
+cell-centred) plus a penetration ~ sqrt(nu eta): a flat Brinkman wall in plane Couette flow at the
+default eta puts it 0.76 h inside the nominal surface with inset 1/2, averaged over the surface's
+position in its cell (0.54 to 1.09 h; tests/test_particles_brinkman_wall.py).  INSET_VISCOUS = -0.26
+puts it on the nominal surface (mean -0.007 h, -0.22 to +0.23 h): use it where the viscous load matters (Stokes flow,
+O'Neill's sphere); INSET_INERTIAL = 1/2 (the default) where the added mass and pressure load do.
 """
 from __future__ import annotations
 
@@ -31,6 +43,11 @@ from ..kernels.particles import BODY_COLUMNS, kernels_for
 from .rigid import RigidBodies
 from .surface import Surface, integrate, probe_plan
 
+INSET_INERTIAL = 0.5  # chi's ramp inset for inertial loads: the forced cells' volume = the nominal body's
+# for viscous loads: the flat-wall no-slip surface on the nominal one at eta = the viscous CFL-0.4 step
+# (measured mean offset 0.761 h inside with inset 0.5, tests/test_particles_brinkman_wall.py: 0.5 - 0.76)
+INSET_VISCOUS = -0.26
+
 
 class FluidCoupling:
     """Forces on the bodies from a FluidView and the bodies' forcing of it (installed as its source hook)."""
@@ -38,7 +55,8 @@ class FluidCoupling:
     def __init__(self, fluid: FluidView, surfaces: list[Surface], shapes: list[str], *, geometry: str,
                  penalty_time: float, probe_offset: float = 1.0, viscosities=None, viscous: bool = False,
                  wall_axis: int = 1, wall_position: float | None = 0.0,
-                 mirrors: tuple[tuple[int, float, int], ...] = (), ramp_time: float = 0.0):
+                 mirrors: tuple[tuple[int, float, int], ...] = (), ramp_time: float = 0.0,
+                 inset: float = INSET_INERTIAL):
         self.fluid = fluid
         self.surfaces = surfaces
         self.shapes = shapes
@@ -60,7 +78,9 @@ class FluidCoupling:
         fa = g.faces[wall_axis]
         self.h_wall = float(fa[1] - fa[0])
         self.offset = probe_offset
-        self.inset = 0.5  # chi ramps from 0 at the surface to 1 one cell inside (1.454 vs 1.5 rho V a; 0: 1.61)
+        # chi ramps from 0 at (1/2 - inset) h outside the surface to 1 one cell further in (inset 1/2: from the
+        # surface; accelerating liquid 1.454 vs 1.5 rho V a; 0: 1.61); see the module note and INSET_VISCOUS
+        self.inset = float(inset)
         self.table = wp.zeros((len(surfaces), BODY_COLUMNS), dtype=real, device=dev)
         self.previous = fluid.source
         # symmetry planes (axis, coordinate, side: 0 low = the domain is above it, 1 high = below)
@@ -192,4 +212,4 @@ class FluidCoupling:
         return F, M
 
 
-__all__ = ["FluidCoupling"]
+__all__ = ["FluidCoupling", "INSET_INERTIAL", "INSET_VISCOUS"]

@@ -117,9 +117,13 @@ class CouplingConfig:
     # the forcing grows as sin^2(pi t / (2 ramp_time)) over [0, ramp_time]: a body put into a moving liquid
     # without the acoustic burst of stopping that liquid at once, which rings on in a closed box [s] (0: at once)
     ramp_time: float = 0.0
+    # chi = clamp(1/2 - d/h - inset, 0, 1): 0.5 (inertial loads: the forced cells' volume is the body's) or -0.26
+    # (viscous loads: the no-slip surface on the nominal one; coupling.INSET_VISCOUS) [cells]
+    inset: float = 0.5
 
     def problems(self) -> list[str]:
         p = in_range(self.quadrature, "quadrature", 1, 64) + in_range(self.probe_offset, "probe_offset", 0.25, 4.0)
+        p += in_range(self.inset, "inset", -1.0, 1.0)
         if self.penalty_time is not None:
             p += positive(self.penalty_time, "penalty_time", "s")
         if not (math.isfinite(self.ramp_time) and self.ramp_time >= 0):
