@@ -99,6 +99,8 @@ class FluidSolver:
         shp = g.array_shape
         self.w = wp.zeros((self.nprim,) + shp, dtype=real, device=dev)
         self._rhs = None  # extra right-hand side (viscosity, sources), allocated on first use
+        self._rhs_low_dirty = False  # rows < 3N of self._rhs may be non-zero (a source wrote them)
+        self.extra_from = 0  # first row of self._rhs that the last _extra_rhs filled (update_stage's extra_from)
         self._visc_grad = None  # viscous: per-cell tangential velocity gradients, allocated on first use
         self._fluxes = None  # face fluxes per axis for the split path, allocated on first use
         self._acc = None  # lean split path: the summed divergence of all axes but the last, allocated on first use
@@ -291,7 +293,20 @@ class FluidSolver:
         if not self.viscous and self.source is None:
             return False
         g, k, dev = self.grid, self.k, self.device
-        self.rhs.zero_()
+        if self.source is None:
+            # viscosity alone adds to the momentum and energy rows (3N ..) only: the rows below stay zero (as
+            # allocated, or zeroed after the last source), and update_stage skips them (extra_from), so only the
+            # rows 3N .. are zeroed and read (the other paths read all rows: the same zeros)
+            if self._rhs_low_dirty:
+                self.rhs.zero_()
+                self._rhs_low_dirty = False
+            else:
+                self.rhs[3 * self.nmat:].zero_()
+            self.extra_from = 3 * self.nmat
+        else:
+            self.rhs.zero_()
+            self._rhs_low_dirty = True  # a source may write any row
+            self.extra_from = 0
         if self.viscous:
             # the cells' velocity gradients once (and the ghosts' behind MPI-internal sides), then every axis's
             # stress divergence in one launch from them (until 2026-12-25 one launch per axis recomputed both
@@ -355,7 +370,8 @@ class FluidSolver:
         extra = self._extra_rhs(q1, t)
         fx, fy, fz = (fl + [fl[0]] * 3)[:3]
         wp.launch(ks.update_stage, dim=g.interior_shape, device=dev,
-                  inputs=[self.w, fx, fy, fz, q0, q1, self.rhs if extra else fx, 1 if extra else 0, self.mat,
+                  inputs=[self.w, fx, fy, fz, q0, q1, self.rhs if extra else fx,
+                          self.extra_from if extra else self.nvar, self.mat,
                           *self.faces, self.axisymmetric, *g.halos, real(a), real(b), real(dt),
                           real(self.cfg.alpha_min), self.cfg.relax_iterations, real(self.relax_tolerance),
                           real(np.finfo(self.np_real).eps), self.clock, 1 if clock else 0],

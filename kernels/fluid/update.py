@@ -90,7 +90,7 @@ def build(real, ns) -> None:
         return qv
 
     @wp.kernel(module=ns.module, enable_backward=False)
-    def update_stage(w: Arr, fx: Arr, fy: Arr, fz: Arr, q0: Arr, q1: Arr, extra: Arr, use_extra: int, mat: Mat,
+    def update_stage(w: Arr, fx: Arr, fy: Arr, fz: Arr, q0: Arr, q1: Arr, extra: Arr, extra_from: int, mat: Mat,
                      xf: Vec, yf: Vec, zf: Vec, axisymmetric: int, hx: int, hy: int, hz: int, a: real, b: real,
                      dt: real, alpha_min: real, iters: int, tol: real, eps: real, clock: Clock, use_clock: int,
                      q_out: Arr, counters: wp.array(dtype=wp.int32)):
@@ -98,7 +98,10 @@ def build(real, ns) -> None:
 
         w holds the primitives of q1 on entry (only this cell's alpha and p are read, before the write); q_out
         may be q1 (each cell reads its own q1 before writing).  use_clock: dt = clock[DT] (kernels/fluid/clock.py),
-        nothing done on an idle step (dt 0)."""
+        nothing done on an idle step (dt 0).  Only the rows v >= extra_from of ``extra`` are read, extra_from one
+        of 0 (all), NV (none) and 3N (viscosity without a source: the rows below 3N are zero); until b61c743 a
+        0 / 1 flag that read all NV rows (tools/step_stored_kernels.py).  Skipping a +0 row is exact: L's rows
+        are sums that start from +0, and such a sum is never -0 in round-to-nearest, so adding +0 changed no bit."""
         if use_clock != 0:
             if clock[1] <= wp.float64(0.0):
                 return
@@ -115,9 +118,12 @@ def build(real, ns) -> None:
             rhs = add_stored_axis(rhs, fy, yf, j, i, j, k, 0, 1, 0, 0, alpha, p)
         if D > 2:
             rhs = add_stored_axis(rhs, fz, zf, k, i, j, k, 0, 0, 1, 0, alpha, p)
-        if use_extra != 0:
-            for v in range(NV):
+        if extra_from < NV:  # extra_from is 0, 3N or NV: two uniform branches (a per-row test costs registers)
+            for v in range(3 * N, NV):
                 rhs[v] = rhs[v] + extra[v, k, j, i]
+            if extra_from == 0:
+                for v in range(3 * N):
+                    rhs[v] = rhs[v] + extra[v, k, j, i]
         qv = relaxed_stage(q0, q1, rhs, i, j, k, a, b, dts, mat, alpha_min, iters, tol, eps, q_out, counters)
         wv = primitives_of(qv, mat)
         for v in range(NP):
