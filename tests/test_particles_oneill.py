@@ -8,21 +8,35 @@ sliding top wall at height H (fluid.boundaries.sliding_walls), periodic along x,
 y = W (a y-periodic row of spheres 2 W apart, the half computed), started from the undisturbed profile;
 a liquid of water's density with mu = 1 Pa s and its sound speed lowered to 11.8 m/s, so that the top
 wall's Mach number is 0.01 and Re = G a^2 / nu ~ 1e-3 (Stokes); the sphere (radius 100 um) is held by
-the Brinkman forcing (gpucav/particles/coupling.py).  Both load measures are checked:
+the Brinkman forcing (gpucav/particles/coupling.py) with its ramp inset INSET_VISCOUS.  Both load measures
+are checked:
 
 * ``penalty``: the reaction of the Brinkman forcing summed over the cells -- exact momentum balance of the
-  discrete flow in a steady state.  The forcing ramps from 0 on the sphere's surface to 1 one cell inside,
-  and in a viscous flow the no-slip surface it makes sits about half a cell inside the nominal one, so the
-  load at cell size h is O'Neill's for the radius a - h / 2 (force x (1 - h / 2a)^2, torque x (1 - h / 2a)^3).
+  discrete flow in a steady state.
 * ``surface``: the traction from probes one and two cells outside the surface, extrapolated to it
-  (what moves the bodies by default).  On top of the smaller effective sphere, the linear extrapolation of
-  a stress that decays like r^-2 to r^-3 from r = a + h and a + 2h reads 16-27 % low at 4 cells per radius
-  (2 (1 + h/a)^-n - (1 + 2h/a)^-n), so it is checked with a looser tolerance and for convergence.
+  (what moves the bodies by default); the linear extrapolation of a stress that decays like r^-2 to r^-3
+  from r = a + h and a + 2h reads 16-27 % low at 4 cells per radius (2 (1 + h/a)^-n - (1 + 2h/a)^-n), so it
+  is checked with a looser tolerance and for convergence.
 
-The run stops at t = 2 a^2 / nu; the loads still creep up there by ~1.5 % per 0.5 a^2 / nu (geometrically:
-~3 % left to the steady value), which the tolerances include.  Cost: the 3D viscous step on the CPU is
-~18 us per cell (single-threaded Warp), so the CPU check (3 and 4 cells per radius, box 8 a) is ``slow``
-(~4 min); the issue's resolution (10 cells per radius, box 20 a) is ``gpu``.
+Why INSET_VISCOUS: with the default inset 1/2 (chi from 0 on the nominal surface to 1 one cell in) the
+no-slip surface of the forced body sits 0.76 h inside the nominal one on average, not the half cell assumed
+before (a flat forced wall in Couette flow, tests/test_particles_brinkman_wall.py), and the loads were those
+of a smaller sphere: penalty F 0.758 / T 0.620 of O'Neill at 4 cells per radius (CPU) and 0.879 / 0.788 at
+10 (H200, e7500bb), a first-order error.  With INSET_VISCOUS (the flat wall's no-slip surface on the nominal
+one, a calibration independent of this test) the penalty loads at box 8 a, t = 2 a^2 / nu (CPU, float64):
+
+    cells per radius   3       4       6
+    penalty F          1.003   0.9995  0.996
+    penalty T          1.081   1.051   1.022
+    surface F          0.731   0.848   0.867
+    surface T          0.642   0.775   0.808
+
+The run stops at t = 2 a^2 / nu, in the transient: at 4 cells the loads are +1.4 % (F) / +2.3 % (T) higher at
+4 a^2 / nu; at 3 cells they rise to t = 4 and fall again by t = 8 (F 1.003 / 1.015 / 0.979, T 1.081 / 1.108
+/ 1.091 at t = 2 / 4 / 8: the box-scale flow, H^2 / nu = 64 a^2 / nu, still settles); box 12 a instead of 8 a:
++0.3 % (F) / +0.15 % (T) at 4 cells, box 6 a: -3.3 % / -1.9 %.  Cost: the 3D viscous step on the CPU is
+~5 us per cell (single-threaded Warp), so the CPU check (3 and 4 cells per radius, box 8 a) is ``slow``
+(~40 s); the issue's resolution (10 cells per radius, box 20 a) is ``gpu``.
 """
 import math
 
@@ -34,7 +48,7 @@ from gpucav.fluid.options import (AxisConfig, Boundary, BoundaryConfig, FluidCon
                                   MaterialConfig, RegionState, SlidingWall)
 from gpucav.fluid.solver import FluidSolver
 from gpucav.materials import Eos
-from gpucav.particles.coupling import FluidCoupling
+from gpucav.particles.coupling import INSET_VISCOUS, FluidCoupling
 from gpucav.particles.rigid import RigidBodies, mass_properties
 from gpucav.particles.surface import surface_quadrature
 
@@ -42,9 +56,10 @@ F_ONEILL, T_ONEILL = 1.7009, 0.944
 
 
 def sphere_in_shear(cells_per_radius: int, box_radii: float = 8.0, t_end: float = 2.0, device: str = "cpu",
-                    cfl: float = 0.4) -> dict[str, float]:
+                    cfl: float = 0.4, inset: float = INSET_VISCOUS) -> dict[str, float]:
     """Loads on the held sphere over O'Neill's (1.7009 * 6 pi mu a^2 G, 0.944 * 4 pi mu a^3 G) at t_end a^2 / nu, for
-    both measures; box_radii = the x period, the mirror-plane spacing 2 W and the height H, in radii."""
+    both measures; box_radii = the x period, the mirror-plane spacing 2 W and the height H, in radii; inset: the
+    forcing's ramp inset (coupling.FluidCoupling)."""
     a, mu, rho, p0 = 1e-4, 1.0, 1000.0, 1.0e5
     c = math.sqrt(1.4 * p0 / rho)
     h = a / cells_per_radius
@@ -65,7 +80,7 @@ def sphere_in_shear(cells_per_radius: int, box_radii: float = 8.0, t_end: float 
     eta = fs.max_dt(cfl)
     cp = FluidCoupling(fs, [surface_quadrature("sphere", 2 * a, "3d", 8)], ["sphere"], geometry="3d",
                        penalty_time=eta, viscosities=[mu], viscous=True, wall_axis=2, wall_position=0.0,
-                       mirrors=((1, 0.0, 0), (1, 0.5 * H, 1)))
+                       mirrors=((1, 0.0, 0), (1, 0.5 * H, 1)), inset=inset)
     rb = RigidBodies([mass_properties("sphere", 2 * a, 2500.0)], [[0.0, 0.0, a]], [[0, 0, 0]], [[1, 0, 0, 0]],
                      [[0, 0, 0]], contact=None)
     cp.update_bodies(rb)
@@ -84,45 +99,32 @@ def sphere_in_shear(cells_per_radius: int, box_radii: float = 8.0, t_end: float 
             "mach": G * H / c, "reynolds": G * a * a * rho / mu}
 
 
-def _effective(N: int) -> tuple[float, float]:
-    """O'Neill's force and torque for the effective radius a - h / 2, over the nominal ones."""
-    s = 1.0 - 0.5 / N
-    return s * s, s ** 3
-
-
 @pytest.mark.slow
 def test_sphere_on_wall_in_shear_flow_cpu():
-    """3 and 4 cells per radius, box 8 a (measured at 2 a^2 / nu, 4 cells: penalty F 0.758, T 0.620; surface F 0.623,
-    T 0.412 of O'Neill; 3 cells: penalty F 0.671, surface F 0.523).
+    """3 and 4 cells per radius, box 8 a (measured at 2 a^2 / nu, 4 cells: penalty F 0.9995, T 1.051; surface F
+    0.848, T 0.775 of O'Neill; 3 cells: penalty T 1.081, surface F 0.731, T 0.642).
 
-    Penalty measure: within 10 % of O'Neill for the radius a - h / 2 (force 0.766, torque 0.670 at 4 cells):
-    the remaining drift to the steady value (~3 %), the finite box and the O(h^2) rest of the discretisation.
-    Surface measure: within 45 % of O'Neill at 4 cells (the effective radius, -23 %, and the probe
-    extrapolation, -16 % for an r^-2 stress).  Both converge: the force error shrinks from 3 to 4 cells."""
+    Penalty measure: within the issue's 10 % of O'Neill at 4 cells.  Surface measure: within 30 % (the probe
+    extrapolation alone reads 16-27 % low at 4 cells, plus the few % the loads still move by at 2 a^2 / nu).
+    Both converge: the torque and the surface loads are closer to O'Neill at 4 cells than at 3 (the penalty
+    force is within 0.5 % at both, below what the box and the end time decide)."""
     coarse, fine = sphere_in_shear(3), sphere_in_shear(4)
     assert fine["mach"] <= 0.0101 and fine["reynolds"] < 0.01
-    eF, eT = _effective(4)
-    assert abs(fine["penalty_F"] / eF - 1.0) < 0.10
-    assert abs(fine["penalty_T"] / eT - 1.0) < 0.10
-    assert abs(fine["surface_F"] - 1.0) < 0.45 and abs(fine["surface_T"] - 1.0) < 0.65
-    for key in ("penalty_F", "surface_F", "penalty_T"):
+    assert abs(fine["penalty_F"] - 1.0) < 0.10 and abs(fine["penalty_T"] - 1.0) < 0.10
+    assert abs(fine["surface_F"] - 1.0) < 0.30 and abs(fine["surface_T"] - 1.0) < 0.30
+    for key in ("penalty_T", "surface_F", "surface_T"):
         assert abs(fine[key] - 1.0) < 0.85 * abs(coarse[key] - 1.0), key
     assert fine["side_force"] < 1e-9  # the mirror planes: no load across the flow
 
 
 @pytest.mark.gpu
-@pytest.mark.xfail(strict=True, reason="not met on the H200 (e7500bb, 2026-12-24): penalty F 0.879, T 0.788 of "
-                   "O'Neill (-12 % / -21 %, the issue's bar is 10 %); against the effective radius a - h/2 (0.9025, "
-                   "0.857) F -2.7 %, T -8.1 %: the torque falls short by more than the Brinkman sphere's size explains")
 def test_sphere_on_wall_in_shear_flow_gpu():
     """The issue's resolution: 10 cells per radius, box 20 a (x period, H, mirror spacing).  Penalty measure within
-    10 % of O'Neill (the effective radius alone predicts -10 % force, -14 % torque at this resolution, so the
-    effective-radius values are also checked, within 5 %); surface measure within 20 % (predicted -13 % force:
-    effective radius and probe extrapolation)."""
+    the issue's 10 % of O'Neill (CPU at box 8 a: +5 % torque at 4 cells, +2 % at 6, converging); surface measure
+    within 20 % (the probe extrapolation alone: -4 to -8 % at 10 cells).  Not yet run on a GPU with INSET_VISCOUS
+    (with the inset 1/2 of before, H200 e7500bb: penalty F 0.879, T 0.788)."""
     if not wp.is_cuda_available():
         pytest.skip("needs CUDA")
     r = sphere_in_shear(10, box_radii=20.0, device="cuda:0")
-    eF, eT = _effective(10)
-    assert abs(r["penalty_F"] / eF - 1.0) < 0.05 and abs(r["penalty_T"] / eT - 1.0) < 0.05
     assert abs(r["penalty_F"] - 1.0) < 0.10 and abs(r["penalty_T"] - 1.0) < 0.10
     assert abs(r["surface_F"] - 1.0) < 0.20 and abs(r["surface_T"] - 1.0) < 0.20
