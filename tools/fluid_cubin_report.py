@@ -1,6 +1,8 @@
 """Registers, stack frame, instructions, global loads and stores per kernel of the fluid solver's CUDA build
 (the "split" stage path: compute_face_flux (one kernel per axis since flux-flat: compute_face_flux_x/_y/_z),
-update_stage, compute_primitives, max_signal_rate, find_bad_cell),
+update_stage, compute_primitives, max_signal_rate, find_bad_cell, and the viscous module's max_viscous_rate),
+with ``--stored`` also the b61c743 max_signal_rate / max_viscous_rate / update_stage of
+tools/step_stored_kernels.py (rows "... (b61c743)", module "stored"),
 on a machine without a GPU.  Warp's bundled NVRTC compiles the modules for ``--arch`` (default 90, H100/H200)
 into cubins; the ELF attributes and the SASS opcodes are read by tools/visc_cubin_report.py's parser.
 
@@ -25,7 +27,7 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 SPLIT = ("compute_face_flux", "compute_face_flux_x", "compute_face_flux_y", "compute_face_flux_z",  # before / after
-         "update_stage", "compute_primitives", "max_signal_rate", "find_bad_cell")
+         "update_stage", "compute_primitives", "max_signal_rate", "find_bad_cell", "max_viscous_rate")
 
 
 def compile_module(module_name: str, arch: int, out: Path) -> dict[str, dict]:
@@ -57,6 +59,7 @@ def main(argv=None) -> int:
     ap.add_argument("--dim", type=int, default=3)
     ap.add_argument("--all", action="store_true", help="every kernel of the two modules")
     ap.add_argument("--markdown", action="store_true", help="print a markdown table")
+    ap.add_argument("--stored", action="store_true", help="also the frozen b61c743 time-step limit kernels")
     ap.add_argument("--keep", help="write the .cu / .cubin files here (default: a temporary folder)")
     a = ap.parse_args(argv)
     reals = a.real or ["float32", "float64"]
@@ -67,7 +70,10 @@ def main(argv=None) -> int:
     wp.config.quiet = True
     wp.init()
 
-    from gpucav.kernels.fluid import kernels_for, stage_kernels_for
+    from types import SimpleNamespace
+
+    import step_stored_kernels
+    from gpucav.kernels.fluid import kernels_for, stage_kernels_for, viscous_kernels_for
 
     rows = []
     with tempfile.TemporaryDirectory() as tmp:
@@ -78,9 +84,25 @@ def main(argv=None) -> int:
             for nmat in nmats:
                 mod = stage_kernels_for(real, nmat, a.dim).module
                 stage = compile_module(mod, a.arch, root / mod)
+                vmod = viscous_kernels_for(real, nmat, a.dim).module
+                visc = compile_module(vmod, a.arch, root / vmod)
                 merged = {**{k: ("common", v) for k, v in common.items()},
-                          **{k: ("stage", v) for k, v in stage.items()}}
+                          **{k: ("stage", v) for k, v in stage.items()},
+                          "max_viscous_rate": ("visc", visc["max_viscous_rate"])}
+                if a.stored:
+                    ns = SimpleNamespace(cell_rho_c=kernels_for(real).cell_rho_c, N=nmat, D=a.dim,
+                                         module=f"gpucav_cubin_stored_{rname}_n{nmat}_d{a.dim}")
+                    step_stored_kernels.build_signal(real, ns)
+                    step_stored_kernels.build_viscous(real, ns)
+                    nu = SimpleNamespace(**vars(stage_kernels_for(real, nmat, a.dim)))
+                    nu.module = ns.module + "_update"
+                    step_stored_kernels.build_update(real, nu)
+                    for m in (ns.module, nu.module):
+                        for k, v in compile_module(m, a.arch, root / m).items():
+                            merged[f"{k.split('__locals__')[-1]} (b61c743)"] = ("stored", v)
                 names = sorted(merged) if a.all else [k for k in SPLIT if k in merged]
+                if not a.all:
+                    names += sorted(k for k in merged if k.endswith("(b61c743)"))
                 for k in names:
                     rows.append((rname, nmat, k, merged[k][0], merged[k][1]))
     if a.markdown:
@@ -92,7 +114,7 @@ def main(argv=None) -> int:
     else:
         print(f"sm_{a.arch}, {a.dim}D: regs / frame bytes / static SASS instructions / global loads / stores")
         for rname, nmat, k, m, r in rows:
-            print(f"  {rname} N={nmat} {k:28s} ({m:6s}) regs {r.get('regs', -1):4d}  frame {r.get('frame', -1):4d}"
+            print(f"  {rname} N={nmat} {k:34s} ({m:6s}) regs {r.get('regs', -1):4d}  frame {r.get('frame', -1):4d}"
                   f"  instr {r['instr']:6d}  LDG {r['LDG']:4d}  STG {r['STG']:4d}")
     return 0
 
