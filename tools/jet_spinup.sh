@@ -28,8 +28,12 @@ MARGIN=${MARGIN:-70}          # seconds kept for start-up, interpolation and the
 OUT=${OUT:-/tmp/runs}
 GPUCAV=${GPUCAV:-gpucav}
 
+# wall probes at r = 0, 1, ..., 7 D along +x (the case's stop at 4 D), so that tools/jet_wall_front.py shows the
+# front and the windowed mean wall shear out to the 7 D of the Glauert fit (D = 0.5 mm, wall at 5 D = 2.5 mm)
+probes="fluid.probes.points=[$(for r in 0 1 2 3 4 5 6 7; do printf '[%s,0,0.0025]' "$(awk "BEGIN{print $r * 0.0005}")"; \
+  [ "$r" -lt 7 ] && printf ','; done)]"
 common=(--device "$DEVICE" --param dim3=true --param half_width="$HALF" --param wall_stretch=2.2
-        --param precision=float32 --param sound_speed="$SOUND" --set output.vtk_frames=0 --no-progress)
+        --param precision=float32 --param sound_speed="$SOUND" --set output.vtk_frames=0 --set "$probes" --no-progress)
 coarse_dir="$OUT/fig08_spin$COARSE"
 fine_dir="$OUT/fig08_fine$FINE"
 mkdir -p "$OUT"
