@@ -23,6 +23,8 @@ against that rounding.  A constant state stays bitwise constant (a1 - a0 = 0), a
 (t = 0 exactly) the state is copied bit for bit.  The far-field radiation memory (and its rate) of each side
 is interpolated the same way along the side, so the characteristic far field continues without a jump.
 Mixed cells are brought to one pressure by the solver's relaxation after the first stage, as after every stage.
+Meant for a finer (or equal) target grid; onto a coarser one it samples at the target centres (no averaging,
+not conservative).
 
 Not carried (they belong to the source grid's history): wall peak / impulse / shear maps, mean fields,
 sampled series and counters; they restart at the checkpoint time t, which is kept (so the nozzle ramp and
