@@ -31,6 +31,10 @@ one, a calibration independent of this test) the penalty loads at box 8 a, t = 2
     surface F          0.731   0.848   0.867
     surface T          0.642   0.775   0.808
 
+and at box 6 a, 4 / 6 / 8 cells: penalty F 0.966 / 0.963 / 0.955, T 1.031 / 1.003 / 0.975, surface F 0.821 /
+0.840 / 0.810, T 0.760 / 0.794 / 0.759 (the torque falls through O'Neill's value with N; the limit is not
+pinned better than a few %).
+
 The run stops at t = 2 a^2 / nu, in the transient: at 4 cells the loads are +1.4 % (F) / +2.3 % (T) higher at
 4 a^2 / nu; at 3 cells they rise to t = 4 and fall again by t = 8 (F 1.003 / 1.015 / 0.979, T 1.081 / 1.108
 / 1.091 at t = 2 / 4 / 8: the box-scale flow, H^2 / nu = 64 a^2 / nu, still settles); box 12 a instead of 8 a:
@@ -121,10 +125,11 @@ def test_sphere_on_wall_in_shear_flow_cpu():
 def test_sphere_on_wall_in_shear_flow_gpu():
     """The issue's resolution: 10 cells per radius, box 20 a (x period, H, mirror spacing).  Penalty measure within
     the issue's 10 % of O'Neill (CPU at box 8 a: +5 % torque at 4 cells, +2 % at 6, converging); surface measure
-    within 20 % (the probe extrapolation alone: -4 to -8 % at 10 cells).  Not yet run on a GPU with INSET_VISCOUS
-    (with the inset 1/2 of before, H200 e7500bb: penalty F 0.879, T 0.788)."""
+    within 20 % (the probe extrapolation alone: -4 to -8 % at 10 cells; but on the CPU at box 6 a the surface
+    loads went 0.84 / 0.79 -> 0.81 / 0.76 from 6 to 8 cells, so this part may fail).  Not yet run on a GPU
+    with INSET_VISCOUS (with the inset 1/2 of before, H200 e7500bb: penalty F 0.879, T 0.788)."""
     if not wp.is_cuda_available():
         pytest.skip("needs CUDA")
     r = sphere_in_shear(10, box_radii=20.0, device="cuda:0")
-    assert abs(r["penalty_F"] - 1.0) < 0.10 and abs(r["penalty_T"] - 1.0) < 0.10
-    assert abs(r["surface_F"] - 1.0) < 0.20 and abs(r["surface_T"] - 1.0) < 0.20
+    assert abs(r["penalty_F"] - 1.0) < 0.10 and abs(r["penalty_T"] - 1.0) < 0.10, r  # the issue's check
+    assert abs(r["surface_F"] - 1.0) < 0.20 and abs(r["surface_T"] - 1.0) < 0.20, r
