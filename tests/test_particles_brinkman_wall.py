@@ -11,8 +11,10 @@ exp(-pi^2 nu t / H^2): ~4e-7 left); the fit uses the cells from y_w + 3 h to H -
 Measured (CPU, float64): inset 1/2 (the default, INSET_INERTIAL): depths 0.669 0.765 0.869 0.978 1.092 0.587
 0.543 0.589 h, mean 0.761 h -- not the half cell assumed before; inset 0: mean 0.261 h (the depth moves
 with the inset one for one); INSET_VISCOUS = -0.26: -0.216 -0.165 -0.084 0.013 0.117 0.227 0.234 -0.184 h,
-mean -0.007 h.  This is what put O'Neill's sphere at 10 cells per radius 12 % (force) and 21 %
-(torque) low (tests/test_particles_oneill.py).
+mean -0.007 h.  With eta / 4 (nu eta / h^2 = 1/60) and inset 1/2: 0.548 0.664 0.782 0.903 1.024 0.292
+0.341 0.438 h, mean 0.624 h: the depth is ~ h/2 + 1.06 sqrt(nu eta) (the Brinkman penetration).  This is
+what put O'Neill's sphere at 10 cells per radius 12 % (force) and 21 % (torque) low
+(tests/test_particles_oneill.py).
 """
 import math
 

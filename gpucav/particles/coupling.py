@@ -29,7 +29,10 @@ cell-centred) plus a penetration ~ sqrt(nu eta): a flat Brinkman wall in plane C
 default eta puts it 0.76 h inside the nominal surface with inset 1/2, averaged over the surface's
 position in its cell (0.54 to 1.09 h; tests/test_particles_brinkman_wall.py).  INSET_VISCOUS = -0.26
 puts it on the nominal surface (mean -0.007 h, -0.22 to +0.23 h): use it where the viscous load matters (Stokes flow,
-O'Neill's sphere); INSET_INERTIAL = 1/2 (the default) where the added mass and pressure load do.
+O'Neill's sphere); INSET_INERTIAL = 1/2 (the default) where the added mass and pressure load do.  The depth
+is h/2 plus the penetration ~ sqrt(nu eta): 0.761 h at nu eta / h^2 = 1/15, 0.624 h at 1/60 (eta / 4), i.e.
+depth ~ 0.49 h + 1.06 sqrt(nu eta); INSET_VISCOUS = -0.26 = -sqrt(1/15) holds for the default eta only (an
+acoustically limited step, nu eta / h^2 << 1/15, wants an inset nearer 0: -sqrt(nu eta) / h).
 """
 from __future__ import annotations
 
