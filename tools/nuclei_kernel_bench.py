@@ -4,7 +4,10 @@
 
 * ``sample``: sample_differences + sample_fluid_sorted (the thread order of the last sort);
 * ``step``: step_nuclei (Dormand-Prince), each launch after a copy of the state it updates in place from a
-  snapshot (the copy alone is timed too: ``restore``);
+  snapshot (the copy alone is timed too: ``restore``); ``new_sorted``: step_nuclei_sorted in the order of the
+  last step's tries per nucleus;
+* ``new_rNN`` (sample, step): the new kernel built with at most NN registers a thread (``--sample-regs`` /
+  ``--step-regs``; on CUDA by default 80 and 128: one more block of 256 an SM, for spill);
 * ``rows``: deposit_rows (the new one writes DepositRows' quantity-major geo / rec; compared quantity by
   quantity);
 * ``gather``: deposit_gather_near on the last deposit's near mask and lb, each version on the rows its own
@@ -12,6 +15,7 @@
 
     python tools/nuclei_kernel_bench.py [--n 256] [--count 1000000] [--device cuda] [--reps 10] [--lead 2]
                                         [--kernel-width 1.0] [--max-stencil 4] [--precision float32]
+                                        [--only sample,step,rows,gather] [--sample-regs 80] [--step-regs 128]
 
 Prints each timing as it is measured (CUDA: events around ``--reps`` launches after 3 warm ones; CPU: the wall
 clock), two rounds, then per kernel old / new ms, old/new, and whether every output array is equal bit for bit.
@@ -29,6 +33,7 @@ import dataclasses
 import sys
 import time
 from pathlib import Path
+from types import SimpleNamespace
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
@@ -62,8 +67,18 @@ def build(a):
     return fl, nu, t
 
 
-def versions(nu, fl, t: float, dt: float):
-    """{kernel: {version: (launch function, {output name: array})}} for 'old' and 'new'."""
+def capped(real, part: str, regs: int) -> SimpleNamespace:
+    """kernels/nuclei's projection (sample_fluid_sorted) or dynamics (step_nuclei) kernels built with at most
+    ``regs`` registers a thread (cuda_max_registers; the CPU build ignores it), in a module of their own."""
+    from gpucav.kernels.nuclei import dynamics, projection
+
+    ns = SimpleNamespace(real=real, module=f"gpucav_nuclei_bench_{part}_r{regs}_{real.__name__}", NFIELD=7)
+    (projection if part == "sample" else dynamics).build(real, ns, max_registers=regs)
+    return ns
+
+
+def versions(nu, fl, t: float, dt: float, sample_regs=(), step_regs=()):
+    """{kernel: {version: (launch function, {output name: array})}} for 'old', 'new' and the variants."""
     import warp as wp
 
     import nuclei_stored_kernel
@@ -80,7 +95,7 @@ def versions(nu, fl, t: float, dt: float):
     like = wp.empty_like
 
     # sample: the solver's own order (the last sort by home cell), each version into its own arrays
-    for name, k in (("old", old), ("new", new)):
+    for name, k in [("old", old), ("new", new)] + [(f"new_r{r}", capped(new.real, "sample", r)) for r in sample_regs]:
         dd = wp.zeros((6,) + tuple(w.shape[1:]), dtype=wp.float64, device=dev)
         res = {f: like(getattr(s, f)) for f in SAMPLE_OUT}
 
@@ -97,7 +112,7 @@ def versions(nu, fl, t: float, dt: float):
     # step: from a snapshot of its in-place arrays, restored before every launch
     snap = {f: wp.clone(getattr(s, f)) for f in STEP_INOUT}
     c = s.cfg
-    for name, k in (("old", old), ("new", new)):
+    for name, k in [("old", old), ("new", new)] + [(f"new_r{r}", capped(new.real, "step", r)) for r in step_regs]:
         L = k.Liquid()
         for f in ("rho", "c", "mu", "sigma", "pv", "k", "lift", "g", "move", "mix"):
             setattr(L, f, getattr(s.L, f))
@@ -222,7 +237,15 @@ def main(argv=None) -> int:
     ap.add_argument("--max-stencil", type=int, default=4, help="the bench's cap (bench_case: 4)")
     ap.add_argument("--precision", default="float32", choices=("float32", "float64"))
     ap.add_argument("--only", default="", help="comma-separated kernels (sample,step,rows,gather; default all)")
+    ap.add_argument("--sample-regs", type=int, action="append", default=None,
+                    help="register caps of extra sample variants new_rNN (default on CUDA: 80, i.e. 3 blocks of "
+                         "256 an SM instead of 2; on the CPU none; 0: none)")
+    ap.add_argument("--step-regs", type=int, action="append", default=None,
+                    help="register caps of extra step_nuclei variants (default on CUDA: 128, 2 blocks instead of 1)")
     a = ap.parse_args(argv)
+    cuda = a.device.startswith("cuda")
+    sample_regs = [r for r in (a.sample_regs if a.sample_regs is not None else ([80] if cuda else [])) if r > 0]
+    step_regs = [r for r in (a.step_regs if a.step_regs is not None else ([128] if cuda else [])) if r > 0]
 
     import warp as wp
 
@@ -231,7 +254,7 @@ def main(argv=None) -> int:
     t0 = time.perf_counter()
     fl, nu, t = build(a)
     dt = min(fl.max_dt(t), nu.max_dt(t))
-    kernels, restore = versions(nu, fl, t, dt)
+    kernels, restore = versions(nu, fl, t, dt, sample_regs, step_regs)
     for vs in kernels.values():  # compile (first launch) outside the timings; every kernel once (the gathers read
         for fn, _ in vs.values():  # the rows that their deposit_rows made)
             fn()

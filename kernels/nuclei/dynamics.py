@@ -12,8 +12,11 @@ import warp as wp
 f64 = wp.float64
 
 
-def build(real, ns) -> None:
+def build(real, ns, max_registers=None) -> None:
+    """The kernels into ``ns``; ``max_registers`` (CUDA __maxnreg__ of step_nuclei) only for
+    tools/nuclei_kernel_bench.py's variants, in a module of their own."""
     M = ns.module
+    options = {} if max_registers is None else {"cuda_max_registers": int(max_registers)}
 
     @wp.struct
     class Liquid:
@@ -299,7 +302,7 @@ def build(real, ns) -> None:
         om2 = f64(3.0) * (L.k * pgas + alc * L.rho * L.c * L.c) / (L.rho * y.R * y.R)
         wp.atomic_max(omega, 0, wp.sqrt(om2))
 
-    @wp.kernel(module=M, enable_backward=False)
+    @wp.kernel(module=M, enable_backward=False, **options)
     def step_nuclei(pos: wp.array(dtype=wp.vec3d), vel: wp.array(dtype=wp.vec3d), R: wp.array(dtype=f64),
                     Rd: wp.array(dtype=f64), Rdd: wp.array(dtype=f64), R0: wp.array(dtype=f64),
                     pg0: wp.array(dtype=f64), active: wp.array(dtype=wp.int32), hlast: wp.array(dtype=f64),
@@ -436,5 +439,5 @@ def build(real, ns) -> None:
         p_s[b] = p_s[b] - ps
 
     for name, obj in list(locals().items()):
-        if name not in ("real", "ns", "M"):
+        if name not in ("real", "ns", "M", "max_registers", "options"):
             setattr(ns, name, obj)

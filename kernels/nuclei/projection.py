@@ -51,8 +51,11 @@ def deposit_rows_alloc(rows: int, width: int, device) -> DepositRows:
     return d
 
 
-def build(real, ns) -> None:
+def build(real, ns, max_registers=None) -> None:
+    """The kernels into ``ns``; ``max_registers`` (CUDA __maxnreg__ of sample_fluid_sorted) only for
+    tools/nuclei_kernel_bench.py's variants, in a module of their own."""
     M = ns.module
+    options = {} if max_registers is None else {"cuda_max_registers": int(max_registers)}
 
     @wp.func(module=M)
     def fold(i: int, n: int):
@@ -299,7 +302,7 @@ def build(real, ns) -> None:
         sample_stencil(wp.tid(), w, ip, iu, h, field, 0, wp.vec3i(0, 0, 0), dd, h, pos, active, sigma, home, znorm,
                        lo, dx, n, smax, p_s, u_s, gp_s, om_s, a_s)
 
-    @wp.kernel(module=M, enable_backward=False)
+    @wp.kernel(module=M, enable_backward=False, **options)
     def sample_fluid_sorted(order: wp.array(dtype=wp.int32), w: wp.array4d(dtype=real), field: wp.array4d(dtype=f64),
                             dd: wp.array4d(dtype=f64), pos: wp.array(dtype=wp.vec3d), active: wp.array(dtype=wp.int32),
                             sigma: wp.array(dtype=f64), home: wp.array(dtype=wp.vec3i),
@@ -537,6 +540,6 @@ def build(real, ns) -> None:
             th * (f64(q[3 * nmat + 3, kp, jp, ip_]) + p) + pw)
 
     for name, obj in list(locals().items()):
-        if name not in ("real", "ns", "M"):
+        if name not in ("real", "ns", "M", "max_registers", "options"):
             setattr(ns, name, obj)
     ns.DepositRows, ns.SCAP, ns.REC_HEAD = DepositRows, SCAP, REC_HEAD
