@@ -2,7 +2,7 @@
 # One device call's campaign of named steps within a time budget (run ON the GPU machine after
 # `. .gpu/install-on-device`).  Each step logs to $OUT/<name>.log (rc and seconds printed); a step is
 # skipped when less than its own limit + 5 s of BUDGET is left.  Usage:
-#   BUDGET=570 bash tools/gpu_campaign.sh A      (A .. W: see the case block below)
+#   BUDGET=570 bash tools/gpu_campaign.sh A      (A .. Y: see the case block below)
 set -u
 OUT=${OUT:-/tmp/gpucav-out}; mkdir -p "$OUT"
 export PYTHONUNBUFFERED=1
@@ -224,8 +224,33 @@ W)  # issue 15: one bubble-particle run per call in 3D at 16 cells across the 13
   [[ -n $PC && ! -f /tmp/runs/$P/summary.json ]] && TAIL=40 step "$P" $((WL + 90)) $G run $PC --device cuda --no-progress --set output.vtk_frames=0 --set output.checkpoints=6 --out /tmp/runs/$P --wall-limit "$WL" --param cell=0.8e-6 $PA ${RESTARTP:+--restart "$RESTARTP"}
   [[ -f /tmp/runs/$P/summary.json ]] && TAIL=3 step "${P}_slices" 90 python3 tools/checkpoint_slices.py /tmp/runs/$P /tmp/runs/$P/slices.png --device cuda
   ;;
+X)  # session 11 first (~300-420 s): session 10's kernels on CUDA before any long run uses them: the block-reduced
+    # rate kernels + update_stage's skipped rows (0e06659 / 39ae3e9; tools/step_kernel_bench.py, frozen b61c743 kernels:
+    # bitwise or stop and rerun the long runs on a snapshot with 0e06659 reverted), the jet's kernel profile, the
+    # nuclei kernels rebuilt from their cubins (tools/nuclei_kernel_bench.py), then the gpu tests of this session
+  JET08="--param dim3=true --param cells_per_d=24 --param half_width=8 --param wall_stretch=2.2 --param precision=float32"
+  TAIL=16 step step_bench08 200 python3 tools/step_kernel_bench.py fig08_submerged_jet $JET08 --reps 20
+  TAIL=12 step step_bench97 120 python3 tools/step_kernel_bench.py rayleigh_collapse_compressible_3d --set fluid.axes.0.cells=97 --set fluid.axes.1.cells=97 --set fluid.axes.2.cells=97 --set precision=float32 --set fluid.viscous=true --set fluid.materials.0.viscosity=1e-3 --set fluid.materials.1.viscosity=1.8e-5 --reps 20
+  TAIL=22 step kprof08 120 python3 tools/kernel_profile.py fig08_submerged_jet $JET08
+  TAIL=16 step cuda_s10 240 $PTALL tests/test_fluid_step_rates.py tests/test_gpu_parity.py tests/test_relax_energy.py tests/test_sweep.py tests/test_nuclei_coupled.py tests/test_nuclei_conversion.py tests/test_nuclei_self_correction.py
+  TAIL=20 step nuclei_kbench 300 python3 tools/nuclei_kernel_bench.py --device cuda --n 256 --count 1000000 --reps 10 --sample-regs 0 --step-regs 0
+  ;;
+X2)  # after X if time is left: the coupled nuclei step at 1e6 (issue 11's target: at most one fluid-only step)
+  TAIL=20 step nuclei_kbench_caps 300 python3 tools/nuclei_kernel_bench.py --device cuda --n 256 --count 1000000 --reps 10
+  TAIL=20 step nuclei_prof 200 python3 tools/nuclei_overhead_profile.py --device cuda --n 256 --count 1000000
+  TAIL=10 step bench_nuclei 280 $G bench nuclei --device cuda --arg n=256 --arg "nuclei=[10000,100000,1000000,10000000]" --json "$OUT/bench_nuclei.json"
+  ;;
+Y)  # issue 13 (two calls, ~750-850 s): the 3D jet spun up at 12 cells/D to 60 D/V0 and finished at 24 cells/D to 95
+    # (statistics after 83; tools/jet_spinup.sh, resumable: call Y again on the same warm machine after exit 4), then
+    # the 3D free jet at 24 cells/D (standoff 14 D, +-4 D, c = 500, 50 D/V0, statistics after 30: ~36k steps of
+    # ~10 ms, ~360 s) for the centreline decay B and spreading S over x/D = 8-12
+  SPIN_RC=0
+  [[ -f /tmp/runs/fig08_fine24/summary.json ]] || { T_END=${T_END:-95} AVG=${AVG:-83} BUDGET=$(( BUDGET - ($(date +%s) - T0) - 10 )) OUT=/tmp/runs GPUCAV="$G" bash tools/jet_spinup.sh > "$OUT/jet_spinup.log" 2>&1; SPIN_RC=$?; echo "jet_spinup rc=$SPIN_RC"; tail -n 8 "$OUT/jet_spinup.log"; }
+  WL=${WL:-420}
+  [[ -f /tmp/runs/fig08_fine24/summary.json && ! -f /tmp/runs/fig08_free3d/summary.json ]] && TAIL=30 step fig08_free3d $((WL + 60)) $G run fig08_submerged_jet --device cuda --no-progress --set output.vtk_frames=0 --out /tmp/runs/fig08_free3d --wall-limit "$WL" --param dim3=true --param free=true --param standoff=14 --param half_width=4 --param cells_per_d=24 --param precision=float32 --param sound_speed=500 --param t_flow=50 --param average_after=30 ${RESTARTF3:+--restart "$RESTARTF3"}
+  ;;
 esac
 # every log and run summary in one file (the device returns at most 8 files)
-(cd /tmp && tar -czf "$OUT/camp_${1:-A}.tgz" $(cd /tmp; ls -d runs/*/summary.json runs/*/headline.json runs/*/case.json runs/fig07_study/*.json runs/fig07_study/wall_load_512.h5 runs/*/*.png runs/fig08_3d/series.h5 runs/fig08_3d_c500/series.h5 runs/fig13_3d/series.h5 runs/fig13_3d/wall_events.h5 runs/fig13_3d24/series.h5 runs/fig13_3d24/wall_events.h5 runs/fig32_35_gpu/*.png runs/fig32_35_gpu/h*/summary.json runs/fig32_35_gpu/h*/*.png runs/fig32_35_gpu/h*/series.h5 runs/*/report.md runs/fig13_3d24/kprof13.log runs/oneill10.log runs/fig2[136]*/series.h5 runs/demo3d/series.h5 2>/dev/null) -C "$OUT" $(cd "$OUT"; ls *.log *.json 2>/dev/null)) 2>/dev/null
+(cd /tmp && tar -czf "$OUT/camp_${1:-A}.tgz" $(cd /tmp; ls -d runs/*/summary.json runs/*/headline.json runs/*/case.json runs/fig07_study/*.json runs/fig07_study/wall_load_512.h5 runs/*/*.png runs/fig08_3d/series.h5 runs/fig08_3d_c500/series.h5 runs/fig08_spin12/series.h5 runs/fig08_fine24/series.h5 runs/fig08_free3d/series.h5 runs/fig13_3d/series.h5 runs/fig13_3d/wall_events.h5 runs/fig13_3d24/series.h5 runs/fig13_3d24/wall_events.h5 runs/fig32_35_gpu/*.png runs/fig32_35_gpu/h*/summary.json runs/fig32_35_gpu/h*/*.png runs/fig32_35_gpu/h*/series.h5 runs/*/report.md runs/fig13_3d24/kprof13.log runs/oneill10.log runs/fig2[136]*/series.h5 runs/demo3d/series.h5 2>/dev/null) -C "$OUT" $(cd "$OUT"; ls *.log *.json 2>/dev/null)) 2>/dev/null
 echo "campaign ${1:-A} done in $(( $(date +%s) - T0 )) s"
 exit 0

@@ -26,7 +26,7 @@ SAMPLES=${SAMPLES:-240}       # output samples over [0, T_END] of the fine run
 BUDGET=${BUDGET:-560}         # seconds this call may take (the device allows 600 per command)
 MARGIN=${MARGIN:-70}          # seconds kept for start-up, interpolation and the final checkpoint
 OUT=${OUT:-/tmp/runs}
-GPUCAV=${GPUCAV:-gpucav}
+GPUCAV=${GPUCAV:-gpucav}   # a command, split into words (e.g. "python3 -m gpucav.cli")
 
 # wall probes at r = 0, 1, ..., 7 D along +x (the case's stop at 4 D), so that tools/jet_wall_front.py shows the
 # front and the windowed mean wall shear out to the 7 D of the Glauert fit (D = 0.5 mm, wall at 5 D = 2.5 mm)
@@ -40,7 +40,7 @@ mkdir -p "$OUT"
 
 if [ ! -f "$coarse_dir/checkpoints/final.h5" ]; then
   echo "[jet_spinup] step 1: $COARSE cells/D, 0 -> $T_SPIN D/V0 into $coarse_dir"
-  "$GPUCAV" run fig08_submerged_jet "${common[@]}" --param cells_per_d="$COARSE" --param t_flow="$T_SPIN" \
+  $GPUCAV run fig08_submerged_jet "${common[@]}" --param cells_per_d="$COARSE" --param t_flow="$T_SPIN" \
     --param average_after="$(awk "BEGIN{print $T_SPIN - 1}")" --set fluid.boundaries.nozzle.theta="$TH" \
     --out "$coarse_dir" || { rc=$?; echo "[jet_spinup] step 1 failed (exit $rc)"; exit $rc; }
   echo "[jet_spinup] step 1 done after $SECONDS s"
@@ -57,10 +57,10 @@ fine=("${common[@]}" --param cells_per_d="$FINE" --param t_flow="$T_END" --param
       --set fluid.boundaries.nozzle.theta="$TH" --set output.samples="$SAMPLES" --out "$fine_dir" --wall-limit "$limit")
 if [ -f "$fine_dir/checkpoints/wall_limit.h5" ]; then
   echo "[jet_spinup] step 2 (continued): --restart, wall limit $limit s"
-  "$GPUCAV" run fig08_submerged_jet "${fine[@]}" --restart "$fine_dir/checkpoints/wall_limit.h5"
+  $GPUCAV run fig08_submerged_jet "${fine[@]}" --restart "$fine_dir/checkpoints/wall_limit.h5"
 else
   echo "[jet_spinup] step 2: $FINE cells/D, $T_SPIN -> $T_END D/V0 from $coarse_dir, wall limit $limit s"
-  "$GPUCAV" run fig08_submerged_jet "${fine[@]}" --init-from "$coarse_dir/checkpoints/final.h5"
+  $GPUCAV run fig08_submerged_jet "${fine[@]}" --init-from "$coarse_dir/checkpoints/final.h5"
 fi
 rc=$?
 echo "[jet_spinup] step 2 exit $rc after $SECONDS s"
