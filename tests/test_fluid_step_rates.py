@@ -1,5 +1,6 @@
 """The block-reduced time-step limits (kernels/fluid/diagnostics.py max_signal_rate, viscous.py max_viscous_rate,
-step-fast) against the b61c743 kernels of one atomic_max per cell (tools/step_stored_kernels.py), on the CPU.
+step-fast) against the b61c743 kernels of one atomic_max per cell (tools/step_stored_kernels.py), on the CPU
+(blocks of one cell) and, marked gpu, on CUDA (blocks of 256: the tile_max and the partial last block).
 
 A maximum is exact, so the two must agree bit for bit; the check would pass vacuously if the flat cell index
 missed the cell that holds the maximum, so a spike in the velocity (signal rate) and in the viscosity (viscous
@@ -28,22 +29,23 @@ from gpucav.simulation import build_simulation  # noqa: E402
 from gpucav.device import select  # noqa: E402
 
 
-@pytest.mark.parametrize("precision", ["float32", "float64"])
-def test_block_max_rates_equal_per_cell_atomics(precision):
+def _check_rates(precision: str, kind: str) -> None:
+    """The spike checks of the module docstring on device ``kind`` ('cpu' or 'cuda')."""
     sets = {"fluid.axes.0.cells": "12", "fluid.axes.1.cells": "10", "fluid.axes.2.cells": "8",
             "precision": precision, "fluid.viscous": "true", "fluid.materials.0.viscosity": "1e-3",
             "fluid.materials.1.viscosity": "1.8e-5", "output.vtk_frames": "0", "output.checkpoints": "0"}
-    sim = build_simulation(cases.build("rayleigh_collapse_compressible_3d", sets, []), select("cpu"))
+    sim = build_simulation(cases.build("rayleigh_collapse_compressible_3d", sets, []), select(kind))
     sv = next(m.solver for m in sim.modules if isinstance(getattr(m, "solver", None), FluidSolver))
     state = next(m.state for m in sim.modules if getattr(m, "solver", None) is sv)
     assert sv.nmat == 2 and sv.viscous
     sv.update_primitives(state.q, 0.0)
     g, real = sv.grid, sv.real
     ns = SimpleNamespace(cell_rho_c=kernels_for(real).cell_rho_c, N=sv.nmat, D=sv.dim,
-                         module=f"gpucav_test_step_rates_{precision}")
+                         module=f"gpucav_test_step_rates_{precision}_{kind}")
     step_stored_kernels.build_signal(real, ns)
     step_stored_kernels.build_viscous(real, ns)
-    old_sig, old_nu = wp.zeros(1, dtype=real, device="cpu"), wp.zeros(1, dtype=real, device="cpu")
+    dev = sv.device
+    old_sig, old_nu = wp.zeros(1, dtype=real, device=dev), wp.zeros(1, dtype=real, device=dev)
     base = sv.w.numpy().copy()
     n, hx, hy, hz = sv.nmat, *g.halos
     nk, nj, ni = g.interior_shape
@@ -63,9 +65,9 @@ def test_block_max_rates_equal_per_cell_atomics(precision):
         sv._signal_rates()
         old_sig.zero_()
         old_nu.zero_()
-        wp.launch(ns.max_signal_rate, dim=g.interior_shape, device="cpu",
+        wp.launch(ns.max_signal_rate, dim=g.interior_shape, device=dev,
                   inputs=[sv.w, sv.mat, sv.nmat, sv.dim, *sv.faces, *g.halos], outputs=[old_sig])
-        wp.launch(ns.max_viscous_rate, dim=g.interior_shape, device="cpu",
+        wp.launch(ns.max_viscous_rate, dim=g.interior_shape, device=dev,
                   inputs=[sv.w, sv.visc, *sv.faces, *g.halos], outputs=[old_nu])
         new_sig, new_nu = sv._rate.numpy()[0], sv._nu_rate.numpy()[0]
         where = (kk, jj, ii, kind)
@@ -80,3 +82,18 @@ def test_block_max_rates_equal_per_cell_atomics(precision):
             assert u / dx <= new_sig <= 1.1 * u / dx, where
         else:  # nu / dx^2 of this cell; 1e-5: float32 rounding of three operations
             assert new_nu == pytest.approx(visc[0] / wc[n] / dx ** 2, rel=1e-5), where
+
+
+@pytest.mark.parametrize("precision", ["float32", "float64"])
+def test_block_max_rates_equal_per_cell_atomics(precision):
+    _check_rates(precision, "cpu")
+
+
+@pytest.mark.gpu
+@pytest.mark.parametrize("precision", ["float32", "float64"])
+def test_block_max_rates_equal_per_cell_atomics_on_cuda(precision):
+    """The same on CUDA, where the blocks are 256 cells wide (on the CPU they are one cell, so only this test
+    exercises the block's tile_max, the flat index across blocks and the partial last block: 960 cells = 3
+    blocks + 192).  Bitwise against the per-cell atomics as on the CPU (both evaluate the same per-cell
+    expression; tools/step_kernel_bench.py requires the same on the jet's grid)."""
+    _check_rates(precision, "cuda")
