@@ -90,10 +90,11 @@ def test_block_max_rates_equal_per_cell_atomics(precision):
 
 
 @pytest.mark.gpu
-@pytest.mark.parametrize("precision", ["float32", "float64"])
-def test_block_max_rates_equal_per_cell_atomics_on_cuda(precision):
+def test_block_max_rates_equal_per_cell_atomics_on_cuda():
     """The same on CUDA, where the blocks are 256 cells wide (on the CPU they are one cell, so only this test
     exercises the block's tile_max, the flat index across blocks and the partial last block: 960 cells = 3
     blocks + 192).  Bitwise against the per-cell atomics as on the CPU (both evaluate the same per-cell
-    expression; tools/step_kernel_bench.py requires the same on the jet's grid)."""
-    _check_rates(precision, "cuda")
+    expression; tools/step_kernel_bench.py requires the same on the jet's grid).  float32 only: the block logic
+    does not depend on the precision, and gpu_campaign.sh X has built this case's float32 modules just before
+    (step_bench97), so the test adds no CUDA compile to its 240 s step."""
+    _check_rates("float32", "cuda")
