@@ -17,10 +17,11 @@ nvidia-smi --query-gpu=name,memory.total,driver_version --format=csv,noheader
 step() {  # step NAME LIMIT cmd...
   local name=$1 lim=$2; shift 2
   local left=$(( BUDGET - ($(date +%s) - T0) ))
-  if (( left < lim + 5 )); then echo "=== $name SKIPPED (left ${left} s < ${lim} s)"; return; fi
+  if (( left < lim + 5 )); then echo "=== $name SKIPPED (left ${left} s < ${lim} s)"; return 3; fi
   echo "=== $name"; local t0=$(date +%s)
   timeout "$lim" "$@" > "$OUT/$name.log" 2>&1; local rc=$?
   echo "rc=$rc $(( $(date +%s) - t0 )) s"; tail -n "${TAIL:-20}" "$OUT/$name.log" | cut -c1-300
+  return $rc  # so that `step ... && cp ...` marks a step done only when it succeeded
 }
 G="python3 -m gpucav.cli"
 PTALL="python3 -m pytest -q -m gpu -p no:cacheprovider --tb=short -rf"  # every failure reported
