@@ -21,8 +21,9 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 
-def checkpoints(run: Path) -> list[tuple[float, Path]]:
-    """(t, path) of the run's checkpoints, sorted by time, one per time (final.h5 preferred), MPI pieces left out."""
+def checkpoints(run: Path, need: str | None = None) -> list[tuple[float, Path]]:
+    """(t, path) of the run's checkpoints, sorted by time, one per time (final.h5 preferred), MPI pieces left out
+    (the index file is read instead); with ``need``, only those holding that dataset (e.g. 'nuclei/pos')."""
     by_t: dict[float, Path] = {}
     for p in sorted((run / "checkpoints").glob("*.h5")):
         if ".p0" in p.name:
@@ -30,6 +31,8 @@ def checkpoints(run: Path) -> list[tuple[float, Path]]:
         try:
             with h5py.File(p, "r") as f:
                 t = float(f["sim/t"][()])
+                if need is not None and need not in f:
+                    continue
         except (OSError, KeyError):
             continue
         if t not in by_t or p.name == "final.h5":

@@ -27,21 +27,13 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 
 def checkpoints(run: Path) -> list[tuple[float, Path]]:
-    """(t, path) of the run's checkpoints, sorted by time, one per time (final.h5 preferred), MPI pieces left out."""
-    by_t: dict[float, Path] = {}
-    for p in sorted((run / "checkpoints").glob("*.h5")):
-        if ".p0" in p.name:  # an MPI piece (the index file is read instead)
-            continue
-        try:
-            with h5py.File(p, "r") as f:
-                t = float(f["sim/t"][()])
-                if "nuclei/pos" not in f:
-                    continue
-        except (OSError, KeyError):
-            continue
-        if t not in by_t or p.name == "final.h5":
-            by_t[t] = p
-    return sorted(by_t.items())
+    """(t, path) of the run's checkpoints that hold nuclei (tools/checkpoint_slices.checkpoints)."""
+    here = str(Path(__file__).resolve().parent)  # tools/: on sys.path when run as a script, not when loaded by path
+    if here not in sys.path:
+        sys.path.insert(0, here)
+    from checkpoint_slices import checkpoints as all_checkpoints
+
+    return all_checkpoints(run, need="nuclei/pos")
 
 
 def pick(items: list, panels: int) -> list:
