@@ -39,10 +39,24 @@ fine_dir="$OUT/fig08_fine$FINE"
 mkdir -p "$OUT"
 
 if [ ! -f "$coarse_dir/checkpoints/final.h5" ]; then
-  echo "[jet_spinup] step 1: $COARSE cells/D, 0 -> $T_SPIN D/V0 into $coarse_dir"
-  $GPUCAV run fig08_submerged_jet "${common[@]}" --param cells_per_d="$COARSE" --param t_flow="$T_SPIN" \
-    --param average_after="$(awk "BEGIN{print $T_SPIN - 1}")" --set fluid.boundaries.nozzle.theta="$TH" \
-    --out "$coarse_dir" || { rc=$?; echo "[jet_spinup] step 1 failed (exit $rc)"; exit $rc; }
+  # stopped by the call's wall limit too (exit 4: call again, it goes on by --restart instead of from t = 0)
+  limit1=$(( BUDGET - SECONDS - MARGIN ))
+  if [ "$limit1" -lt 30 ]; then
+    echo "[jet_spinup] only $limit1 s left in this call's budget: call again for step 1"; exit 4
+  fi
+  coarse=("${common[@]}" --param cells_per_d="$COARSE" --param t_flow="$T_SPIN"
+          --param average_after="$(awk "BEGIN{print $T_SPIN - 1}")" --set fluid.boundaries.nozzle.theta="$TH"
+          --out "$coarse_dir" --wall-limit "$limit1")
+  if [ -f "$coarse_dir/checkpoints/wall_limit.h5" ]; then
+    echo "[jet_spinup] step 1 (continued): --restart, wall limit $limit1 s"
+    $GPUCAV run fig08_submerged_jet "${coarse[@]}" --restart "$coarse_dir/checkpoints/wall_limit.h5"
+  else
+    echo "[jet_spinup] step 1: $COARSE cells/D, 0 -> $T_SPIN D/V0 into $coarse_dir, wall limit $limit1 s"
+    $GPUCAV run fig08_submerged_jet "${coarse[@]}"
+  fi
+  rc=$?
+  if [ "$rc" -eq 4 ]; then echo "[jet_spinup] step 1 stopped at the wall limit after $SECONDS s: call again"; exit 4; fi
+  if [ "$rc" -ne 0 ]; then echo "[jet_spinup] step 1 failed (exit $rc)"; exit $rc; fi
   echo "[jet_spinup] step 1 done after $SECONDS s"
 fi
 
