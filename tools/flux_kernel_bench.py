@@ -28,7 +28,7 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-from kernel_profile import case_arguments, quiet_simulation, run_all, time_launches  # noqa: E402
+from kernel_profile import case_arguments, run_all, stirred_fluid, time_launches  # noqa: E402
 
 
 def main(argv=None) -> int:
@@ -40,18 +40,9 @@ def main(argv=None) -> int:
     import warp as wp
 
     import flux_stored_riemann
-    from gpucav.fluid.solver import FluidSolver
 
-    sim = quiet_simulation(a, a.device)
-    sv = next(getattr(m, "solver") for m in sim.modules if isinstance(getattr(m, "solver", None), FluidSolver))
+    sim, sv, state = stirred_fluid(a)
     g, real = sv.grid, sv.real
-    state = next(m.state for m in sim.modules if getattr(m, "solver", None) is sv)
-    sv.update_primitives(state.q, 0.0)  # the case's initial primitives, ghosts filled
-    w = sv.w.numpy()
-    rng = np.random.default_rng(7)
-    u = slice(2 * sv.nmat, 2 * sv.nmat + sv.dim)
-    w[u] += rng.uniform(-1.0, 1.0, w[u].shape)
-    sv.w.assign(w.astype(sv.np_real))
 
     # the frozen kernel in a module of its own, with the solver's stage helpers (EOS, offsets)
     ns = SimpleNamespace(**vars(sv.ks))

@@ -46,6 +46,26 @@ def quiet_simulation(a, device: str):
     return build_simulation(cases.build(a.case, sets, a.param), select(device))
 
 
+def stirred_fluid(a):
+    """(sim, solver, state) for a kernel bench: ``quiet_simulation(a, a.device)``'s fluid solver with the case's
+    initial primitives (ghosts filled) plus a seeded random velocity of up to 1 m/s in every padded cell, so that
+    the compared fluxes and stresses are not zero where a case starts at rest (the values do not change a
+    kernel's work)."""
+    import numpy as np
+
+    from gpucav.fluid.solver import FluidSolver
+
+    sim = quiet_simulation(a, a.device)
+    sv = next(getattr(m, "solver") for m in sim.modules if isinstance(getattr(m, "solver", None), FluidSolver))
+    state = next(m.state for m in sim.modules if getattr(m, "solver", None) is sv)
+    sv.update_primitives(state.q, 0.0)
+    w = sv.w.numpy()
+    u = slice(2 * sv.nmat, 2 * sv.nmat + sv.dim)
+    w[u] += np.random.default_rng(7).uniform(-1.0, 1.0, w[u].shape)
+    sv.w.assign(w.astype(sv.np_real))
+    return sim, sv, state
+
+
 def time_launches(fn, reps: int, device) -> float:
     """Mean milliseconds of one call of ``fn`` (kernel launches) after 3 warm-up calls: CUDA events on a GPU,
     the wall clock around a final synchronize on the CPU."""

@@ -35,7 +35,7 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-from kernel_profile import case_arguments, quiet_simulation, time_launches  # noqa: E402
+from kernel_profile import case_arguments, stirred_fluid, time_launches  # noqa: E402
 
 
 def main(argv=None) -> int:
@@ -48,20 +48,11 @@ def main(argv=None) -> int:
     import warp as wp
 
     import step_stored_kernels
-    from gpucav.fluid.solver import FluidSolver
     from gpucav.kernels.fluid import kernels_for
     from gpucav.kernels.fluid.diagnostics import reduce_launch
 
-    sim = quiet_simulation(a, a.device)
-    sv = next(getattr(m, "solver") for m in sim.modules if isinstance(getattr(m, "solver", None), FluidSolver))
+    sim, sv, state = stirred_fluid(a)
     g, real, dev = sv.grid, sv.real, sv.device
-    state = next(m.state for m in sim.modules if getattr(m, "solver", None) is sv)
-    sv.update_primitives(state.q, 0.0)  # the case's initial primitives, ghosts filled
-    w = sv.w.numpy()
-    rng = np.random.default_rng(7)
-    u = slice(2 * sv.nmat, 2 * sv.nmat + sv.dim)
-    w[u] += rng.uniform(-1.0, 1.0, w[u].shape)
-    sv.w.assign(w.astype(sv.np_real))
 
     # the frozen kernels in a module of their own
     ns = SimpleNamespace(cell_rho_c=kernels_for(real).cell_rho_c, N=sv.nmat, D=sv.dim,

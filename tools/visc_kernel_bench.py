@@ -33,7 +33,7 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from kernel_profile import case_arguments, quiet_simulation, run_all, time_launches  # noqa: E402  (this folder is first on sys.path)
+from kernel_profile import case_arguments, run_all, stirred_fluid, time_launches  # noqa: E402  (this folder is first on sys.path)
 
 
 def main(argv=None) -> int:
@@ -50,22 +50,13 @@ def main(argv=None) -> int:
 
     import visc_legacy_kernel
     import visc_stored_kernel
-    from gpucav.fluid.solver import FluidSolver
     from gpucav.kernels.fluid import kernels_for, viscous
 
-    sim = quiet_simulation(a, a.device)
-    sv = next(getattr(m, "solver") for m in sim.modules if isinstance(getattr(m, "solver", None), FluidSolver))
+    sim, sv, _state = stirred_fluid(a)
     if not sv.viscous:
         print(f"{a.case}: not viscous")
         return 2
     g, real = sv.grid, sv.real
-    sv.update_primitives(sv_state(sim, sv).q, 0.0)  # the case's initial primitives, ghosts filled
-    # plus a seeded random velocity of 1 m/s in every padded cell, so that the compared stresses are not zero
-    # (a jet starts at rest); the values do not change the kernels' work
-    w = sv.w.numpy()
-    rng = np.random.default_rng(7)
-    w[2 * sv.nmat:2 * sv.nmat + sv.dim] += rng.uniform(-1.0, 1.0, w[2 * sv.nmat:2 * sv.nmat + sv.dim].shape)
-    sv.w.assign(w.astype(sv.np_real))
     cells = (tuple(g.cells) + (1, 1, 1))[:3]
     tag = f"{real.__name__}_n{sv.nmat}_d{sv.dim}"
 
@@ -173,11 +164,6 @@ def main(argv=None) -> int:
             ok = ok and (same if not cuda else diff <= 1e-3 * scale)
         print(line)
     return 0 if ok else 1
-
-
-def sv_state(sim, sv):
-    """The fluid module's current state (its ``state`` attribute)."""
-    return next(m.state for m in sim.modules if getattr(m, "solver", None) is sv)
 
 
 if __name__ == "__main__":
