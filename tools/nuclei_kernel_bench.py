@@ -112,13 +112,17 @@ def versions(nu, fl, t: float, dt: float, sample_regs=(), step_regs=()):
     # step: from a snapshot of its in-place arrays, restored before every launch
     snap = {f: wp.clone(getattr(s, f)) for f in STEP_INOUT}
     c = s.cfg
-    for name, k in [("old", old), ("new", new)] + [(f"new_r{r}", capped(new.real, "step", r)) for r in step_regs]:
+    def liquid_and_outputs(k):
+        """The solver's liquid as kernel set k's struct, fresh copies of the step's in-place arrays and outputs."""
         L = k.Liquid()
         for f in ("rho", "c", "mu", "sigma", "pv", "k", "lift", "g", "move", "mix"):
             setattr(L, f, getattr(s.L, f))
         st = {f: like(getattr(s, f)) for f in STEP_INOUT}
-        res = dict(st, counters=wp.zeros_like(s.counters), substeps=wp.zeros_like(s.substeps),
-                   omega=wp.zeros_like(s.omega))
+        return L, st, dict(st, counters=wp.zeros_like(s.counters), substeps=wp.zeros_like(s.substeps),
+                           omega=wp.zeros_like(s.omega))
+
+    for name, k in [("old", old), ("new", new)] + [(f"new_r{r}", capped(new.real, "step", r)) for r in step_regs]:
+        L, st, res = liquid_and_outputs(k)
 
         def step(k=k, L=L, st=st, res=res):
             for f in STEP_INOUT:
@@ -140,12 +144,7 @@ def versions(nu, fl, t: float, dt: float, sample_regs=(), step_regs=()):
     keys, vals = wp.empty(2 * cap, dtype=wp.int32, device=dev), wp.empty(2 * cap, dtype=wp.int32, device=dev)
     iota = wp.array(np.arange(cap, dtype=np.int32), device=dev)
     last = wp.clone(s.substeps)
-    L = new.Liquid()
-    for f in ("rho", "c", "mu", "sigma", "pv", "k", "lift", "g", "move", "mix"):
-        setattr(L, f, getattr(s.L, f))
-    st = {f: like(getattr(s, f)) for f in STEP_INOUT}
-    res = dict(st, counters=wp.zeros_like(s.counters), substeps=wp.zeros_like(s.substeps),
-               omega=wp.zeros_like(s.omega))
+    L, st, res = liquid_and_outputs(new)
 
     def step_sorted(L=L, st=st, res=res):
         for f in STEP_INOUT:

@@ -94,19 +94,8 @@ def build(real, ns, max_registers=None) -> None:
         return d
 
     @wp.func(module=M)
-    def axpy(y: Y, h: f64, d1: Y, a1: f64, d2: Y, a2: f64, d3: Y, a3: f64, d4: Y, a4: f64, d5: Y, a5: f64,
-             d6: Y, a6: f64):
-        """y + h sum a_i d_i."""
-        r = Y()
-        r.R = y.R + h * (a1 * d1.R + a2 * d2.R + a3 * d3.R + a4 * d4.R + a5 * d5.R + a6 * d6.R)
-        r.Rd = y.Rd + h * (a1 * d1.Rd + a2 * d2.Rd + a3 * d3.Rd + a4 * d4.Rd + a5 * d5.Rd + a6 * d6.Rd)
-        r.x = y.x + h * (a1 * d1.x + a2 * d2.x + a3 * d3.x + a4 * d4.x + a5 * d5.x + a6 * d6.x)
-        r.v = y.v + h * (a1 * d1.v + a2 * d2.v + a3 * d3.v + a4 * d4.v + a5 * d5.v + a6 * d6.v)
-        return r
-
-    @wp.func(module=M)
     def yscale(a: f64, d: Y):
-        """a d: the first term of axpy's sum."""
+        """a d: the first term of a Dormand-Prince stage sum."""
         r = Y()
         r.R = a * d.R
         r.Rd = a * d.Rd
@@ -116,7 +105,7 @@ def build(real, ns, max_registers=None) -> None:
 
     @wp.func(module=M)
     def yacc(acc: Y, a: f64, d: Y):
-        """acc + a d: one more term of axpy's sum, added as axpy adds it (left to right)."""
+        """acc + a d: one more term of a stage sum, added left to right (the order of the former six-term axpy)."""
         r = Y()
         r.R = acc.R + a * d.R
         r.Rd = acc.Rd + a * d.Rd
@@ -126,7 +115,7 @@ def build(real, ns, max_registers=None) -> None:
 
     @wp.func(module=M)
     def ystage(y: Y, h: f64, acc: Y):
-        """y + h acc: axpy's result from its sum."""
+        """y + h acc: the stage state from its sum."""
         r = Y()
         r.R = y.R + h * acc.R
         r.Rd = y.Rd + h * acc.Rd
