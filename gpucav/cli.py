@@ -130,8 +130,6 @@ def cmd_run(a) -> int:
             raise ConfigError(f"--restart: no such checkpoint file: {a.restart}")
         if a.init_from is not None and not Path(a.init_from).is_file():
             raise ConfigError(f"--init-from: no such checkpoint file: {a.init_from}")
-        if a.init_from is not None and a.restart is not None:
-            raise ConfigError("--init-from: cannot be combined with --restart (a restart continues its own run)")
         if a.wall_limit is not None and not a.wall_limit >= 0:
             raise ConfigError(f"--wall-limit: must be a number of seconds >= 0, got {a.wall_limit}")
         device = _select_device(a.device)
