@@ -236,6 +236,14 @@ X)  # session 11 first (~300-420 s): session 10's kernels on CUDA before any lon
   TAIL=16 step cuda_s10 240 $PTALL tests/test_fluid_step_rates.py tests/test_gpu_parity.py tests/test_relax_energy.py tests/test_sweep.py tests/test_nuclei_coupled.py tests/test_nuclei_conversion.py tests/test_nuclei_self_correction.py
   TAIL=20 step nuclei_kbench 300 python3 tools/nuclei_kernel_bench.py --device cuda --n 256 --count 1000000 --reps 10 --sample-regs 0 --step-regs 0
   ;;
+XR)  # session 11, when the 30 min cannot hold X and R whole: the gpu tests of session 10's kernels (the block-reduced rate
+     # kernels and update_stage's skipped rows among them) first, then R from t = 0 with the rest of this call as its
+     # wall limit (call R next with RESTART13, as R's comment says).  A failed test skips R: no long run on a kernel
+     # that failed on CUDA.
+  TAIL=16 step cuda_s10 240 $PTALL tests/test_fluid_step_rates.py tests/test_gpu_parity.py tests/test_relax_energy.py tests/test_nuclei_coupled.py tests/test_nuclei_conversion.py tests/test_nuclei_self_correction.py; TRC=$?
+  WL=$(( BUDGET - ($(date +%s) - T0) - 100 ))
+  (( TRC == 0 && WL > 120 )) && TAIL=12 step fig13_3d24 $((WL + 90)) $G run fig13_cavitating_jet --device cuda --no-progress --set output.vtk_frames=0 --out $R13 --wall-limit "$WL" $ARGS13
+  ;;
 X2)  # after X if time is left: the coupled nuclei step at 1e6 (issue 11's target: at most one fluid-only step)
   TAIL=20 step nuclei_kbench_caps 300 python3 tools/nuclei_kernel_bench.py --device cuda --n 256 --count 1000000 --reps 10
   TAIL=20 step nuclei_prof 200 python3 tools/nuclei_overhead_profile.py --device cuda --n 256 --count 1000000
