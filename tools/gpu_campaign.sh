@@ -236,6 +236,15 @@ X)  # session 11 first (~300-420 s): session 10's kernels on CUDA before any lon
   TAIL=16 step cuda_s10 240 $PTALL tests/test_fluid_step_rates.py tests/test_gpu_parity.py tests/test_relax_energy.py tests/test_sweep.py tests/test_nuclei_coupled.py tests/test_nuclei_conversion.py tests/test_nuclei_self_correction.py
   TAIL=20 step nuclei_kbench 300 python3 tools/nuclei_kernel_bench.py --device cuda --n 256 --count 1000000 --reps 10 --sample-regs 0 --step-regs 0
   ;;
+XT)  # the gpu tests of session 10's kernels alone (X's cuda_s10: rates, parity, relaxation, sweep, nuclei), ~150 s
+  TAIL=16 step cuda_s10 240 $PTALL tests/test_fluid_step_rates.py tests/test_gpu_parity.py tests/test_relax_energy.py tests/test_sweep.py tests/test_nuclei_coupled.py tests/test_nuclei_conversion.py tests/test_nuclei_self_correction.py
+  ;;
+XB)  # X's and X2's timings without the tests: the fluid step kernels (jet), the nuclei kernels old vs new, issue 11's bench
+  JET08="--param dim3=true --param cells_per_d=24 --param half_width=8 --param wall_stretch=2.2 --param precision=float32"
+  TAIL=16 step step_bench08 200 python3 tools/step_kernel_bench.py fig08_submerged_jet $JET08 --reps 20
+  TAIL=10 step bench_nuclei 280 $G bench nuclei --device cuda --arg n=256 --arg "nuclei=[10000,100000,1000000,10000000]" --json "$OUT/bench_nuclei.json"
+  TAIL=20 step nuclei_kbench 300 python3 tools/nuclei_kernel_bench.py --device cuda --n 256 --count 1000000 --reps 10 --sample-regs 0 --step-regs 0
+  ;;
 XR)  # session 11, when the 30 min cannot hold X and R whole: the gpu tests of session 10's kernels (the block-reduced rate
      # kernels and update_stage's skipped rows among them) first, then R from t = 0 with the rest of this call as its
      # wall limit (call R next with RESTART13, as R's comment says).  A failed test skips R: no long run on a kernel
