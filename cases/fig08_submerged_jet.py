@@ -23,7 +23,14 @@ tau_w > 500 Pa, passes r = 3 / 5 / 7 D at ~15.4 / 20.4 / 28.3 D / V0 with half_w
 3D (``dim3=True``, GPU): full azimuth, no symmetry planes, --param cells_per_d=24 (wall spacing D / 24;
 wall_stretch=2.2 brings the wall spacing to ~D / 48 by a sinh clustering), domain
 +-8 D (half_width=8).  Statistics (report 'jet', gpucav/fluid/jetstats.py) are time averages over the
-output samples after ``average_after`` D / V0.  fig09_wall_jet and fig10_wall_shear use this run.
+output samples after ``average_after`` D / V0.  That window is split at its midpoint (jet_mean_split_t;
+jet_mean_samples_half2 samples in the second half): a wall-jet station r / D = 2, 3, ... is settled when u_m
+of the two half-window means differ by <= 5 % of u_m (wall_jet_um_half_change_rKD; wall_jet_settled_count),
+and the Glauert exponents (wall_jet_um_exponent, wall_jet_nhalf_exponent) are fitted over the settled
+stations within 3-7 D (and >= 2 D inside the side) only, wall_jet_fit_count of them, NaN with fewer than 3 (a
+front that has not passed the outer stations gives no exponent; the summary log says why).  A restart from a
+checkpoint written before the split existed reports the halves as unknown (jet_mean_halves_known = 0).
+fig09_wall_jet and fig10_wall_shear use this run.
 
 Lower sound speed (``--param sound_speed=500``, m/s; default: real water): the carrier flow is incompressible,
 but the acoustic CFL on the D / 48 wall cells sets dt ~ 2 ns; a Tillotson liquid with c = 500 m/s (Mach 0.2,

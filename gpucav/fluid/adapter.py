@@ -73,6 +73,11 @@ class FluidModule:
             self.wall.accumulate(0.0)  # (report 'wall_collapse' records from the first step or the hand-off on)
         self.wall_history: list = []  # report 'jet': (t, wall-shear row, u_r at r = 2 D) at each sample
         self.mean_u, self.mean_count = None, 0  # sum of the sampled velocity fields after probes.average_after
+        # and of those in the averaging window's second half (t >= mean_split_time(); the first half is the
+        # difference), for the steadiness check of the 'jet' report (gpucav/fluid/jetstats.py);
+        # mean_t0: the first averaged sample's time; mean_halves_known: False after a restart that cannot
+        # tell the halves apart (a checkpoint from before the split, or a t_end moved after the midpoint)
+        self.mean_u2, self.mean_count2, self.mean_t0, self.mean_halves_known = None, 0, math.nan, True
         self.shear = WallShearMaps(self.solver, side) if self.cfg.probes.wall_shear else None
         if self.shear is not None:
             self.shear.accumulate(0.0)
@@ -233,8 +238,13 @@ class FluidModule:
         pr = self.primitives()
         after = self.cfg.probes.average_after
         if after is not None and t >= after:  # report 'jet': mean velocity over the samples after average_after
+            if self.mean_count == 0:
+                self.mean_t0 = float(t)
             self.mean_u = pr["u"].copy() if self.mean_u is None else self.mean_u + pr["u"]
             self.mean_count += 1
+            if self.mean_halves_known and t >= self.mean_split_time():  # the window's second half
+                self.mean_u2 = pr["u"].copy() if self.mean_u2 is None else self.mean_u2 + pr["u"]
+                self.mean_count2 += 1
         if self.cfg.report.value == "jet" and self.shear is not None:  # fig. 10: tau_w(r, t) and u_r near the wall
             self.wall_history.append((t, wall_history_row(self), near_wall_radial_velocity(self)))
         if self.pfield is not None:
@@ -256,6 +266,12 @@ class FluidModule:
             for i, (a, b) in enumerate(self.shear_probes):
                 out[f"fluid_tau_wall_probe{i}"] = float(tau0[a, b])
         return out
+
+    def mean_split_time(self) -> float:
+        """The midpoint of the averaging window [first averaged sample, time.t_end] [s] (NaN before the first
+        one): samples at or after it form the second half.  The first sample rather than probes.average_after,
+        so that a run started by --init-from after average_after splits the window it really averages."""
+        return 0.5 * (self.mean_t0 + float(self.case.time.t_end))
 
     def summary(self, series: dict[str, np.ndarray]) -> dict[str, tuple[float, str]]:
         out: dict[str, tuple[float, str]] = {}
@@ -371,6 +387,11 @@ class FluidModule:
             d["gas_volume_history"] = np.asarray(self.gas_volume_history, dtype=np.float64).reshape(-1, 2)
         if self.mean_u is not None:
             d["mean_u_sum"], d["mean_u_count"] = self.mean_u.copy(), np.array(self.mean_count)
+            d["mean_u_t0"], d["mean_u_split"] = np.array(self.mean_t0), np.array(self.mean_split_time())
+            d["mean_u_halves_known"] = np.array(int(self.mean_halves_known))
+            d["mean_u_half2_count"] = np.array(self.mean_count2)
+            if self.mean_u2 is not None:
+                d["mean_u_half2_sum"] = self.mean_u2.copy()
         if self.pfield is not None:
             d.update(self.pfield.state_dict())
         if self.wall_history:
@@ -407,12 +428,40 @@ class FluidModule:
             self.gas_volume_history = [tuple(x) for x in np.asarray(d["gas_volume_history"]).tolist()]
         if "mean_u_sum" in d:
             self.mean_u, self.mean_count = np.asarray(d["mean_u_sum"]).copy(), int(d["mean_u_count"])
+            self._load_mean_halves(d)
         if self.pfield is not None:
             self.pfield.load_state_dict(d)
         if "handoff" in d:
             h = np.asarray(d["handoff"], dtype=float)
             self.handoff_report = HandoffReport(*h[:6], int(h[6]), int(h[7]), float(h[8]))
             self.wall_axis_history = [tuple(x) for x in np.asarray(d["wall_axis_history"]).tolist()]
+
+    def _load_mean_halves(self, d: dict[str, np.ndarray]) -> None:
+        """The second-half sum of a checkpoint, where it still splits this run's window: the halves stay known
+        when the checkpoint's split time is this run's (same t_end) or when no sample so far can lie in the second
+        half (checkpoint time before this run's split: every averaged sample is in the first).  A checkpoint
+        written before the split existed (no mean_u_t0) or one whose second half began under another t_end:
+        unknown, and the 'jet' summary says so (jet_mean_halves_known = 0)."""
+        self.mean_u2, self.mean_count2 = None, 0
+        if "mean_u_t0" not in d:
+            self.mean_t0, self.mean_halves_known = math.nan, False
+            log.warning("fluid: the checkpoint's mean velocity has no half-window split (written before it "
+                        "existed): the jet summary's steadiness check reports the halves as unknown")
+            return
+        self.mean_t0 = float(d["mean_u_t0"])
+        if not bool(d["mean_u_halves_known"]):  # unknown already in the run that wrote it
+            self.mean_halves_known = False
+            return
+        split, saved = self.mean_split_time(), float(d["mean_u_split"])
+        if math.isclose(split, saved, rel_tol=1e-12, abs_tol=0.0):
+            self.mean_count2 = int(d["mean_u_half2_count"])
+            if "mean_u_half2_sum" in d:
+                self.mean_u2 = np.asarray(d["mean_u_half2_sum"]).copy()
+        elif not self.state.t < split:
+            self.mean_halves_known = False
+            log.warning("fluid: time.t_end moved the mean velocity's half-window split from %.6e s to %.6e s, "
+                        "before the checkpoint's t = %.6e s: the jet summary reports the halves as unknown",
+                        saved, split, self.state.t)
 
     def plots(self, out_dir, series: dict[str, np.ndarray]) -> list:
         """Equivalent radius (with the spherical-bubble R if present), probe and wall-axis pressures vs time,

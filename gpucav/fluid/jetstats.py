@@ -4,19 +4,32 @@ The field is the mean over the output samples after ``probes.average_after`` (el
 the distance from the nozzle face along the jet axis, r the distance from the jet axis (3D: the mean of the
 four half-lines +-x, +-y through the orifice centre), n the distance from the mapped wall.
 
+* averaging window: jet_mean_samples samples from the first at or after average_after to t_end, split at its
+  midpoint jet_mean_split_t [s] (gpucav/fluid/adapter.py, FluidModule.mean_split_time): the
+  jet_mean_samples_half2 samples at or after it form the second half, the rest the first;
+  jet_mean_halves_known = 0 after a restart whose checkpoint cannot split them (written before the split
+  existed, or t_end moved after the second half began);
 * centreline u_c(x) / V0 at whole x / D, the potential-core length (u_c = 0.95 V0);
 * free jet (no wall, x / D = 8-12 inside the domain): decay constant B of V0 / u_c = (x - x0) / (B D) and
   spreading rate S = d r_half / dx; round-jet values: B = 5.8, S = 0.094 (Hussein, Capp & George, JFM 258,
   1994), B = 6.06, S = 0.096 (Panchapakesan & Lumley, JFM 246, 1993);
 * wall jet at r / D = 2, 3, ...: the peak radial velocity u_m / V0, its height n_m and the outer
-  half-velocity height n_half; exponents of u_m ~ r^a and n_half ~ r^b fitted over 3 <= r / D <= 7 (inside
-  the domain and >= 2 D from its side boundary), beside potential-flow thinning (a = 0, b = -1: a sheet spreading at constant speed) and
+  half-velocity height n_half (wall_jet_um_rKD, _nm_, _nhalf_); the steadiness of each station,
+  wall_jet_um_half_change_rKD = (u_m(second half) - u_m(first half)) / u_m (NaN where a half is missing); a
+  station is settled when |change| <= SETTLED_TOL (5 %, reasons at the constant) and both halves' u_m >=
+  UM_REACHED V0 (0.05: reached by the wall jet), wall_jet_settled_count of them;
+* exponents of u_m ~ r^a and n_half ~ r^b (wall_jet_um_exponent, wall_jet_nhalf_exponent) fitted over the
+  settled stations with 3 <= r / D <= 7 (inside the domain and >= 2 D from its side boundary),
+  wall_jet_fit_count of them; NaN (and a log line saying why) with fewer than 3 -- a front that has not passed
+  7 D, a window too short for its turbulence, or halves unknown give no exponent rather than a wrong one.
+  Beside potential-flow thinning (a = 0, b = -1: a sheet spreading at constant speed) and
   Glauert's (JFM 1, 1956) radial wall jet: laminar a = -3/2, b = 5/4; turbulent, measured a ~ -1.1,
   b ~ 0.9 (Poreh, Tsuei & Cermak, J. Appl. Mech. 34, 1967);
 * wall shear and pressure at r = 2 D (final, RMS and peak maps).
 """
 from __future__ import annotations
 
+import logging
 import math
 
 import numpy as np
@@ -25,7 +38,29 @@ from ..io.plots import figure, save_figure
 from ..materials import density_from_pressure
 from .options import SIDES, Boundary
 
-__all__ = ["jet_report", "jet_geometry", "mean_velocity"]
+__all__ = ["jet_report", "jet_geometry", "mean_velocity", "half_means", "station_settled"]
+
+log = logging.getLogger(__name__)
+
+#: The wall-jet power laws are fitted over FIT_R_MIN <= r / D <= FIT_R_MAX (and >= 2 D from the side boundary),
+#: over the settled stations only, and only where there are at least FIT_MIN_STATIONS of them (two points always
+#: fit a line; three leave one degree of freedom).
+FIT_R_MIN, FIT_R_MAX, FIT_MIN_STATIONS = 3.0, 7.0, 3
+#: A station is settled when u_m of the averaging window's two halves differ by at most SETTLED_TOL of the
+#: whole window's u_m.  Why 5 %: (1) the fit -- a 5 % error of u_m at one station moves the least-squares slope
+#: of ln u_m on ln r by at most ~0.05 over the five stations 3..7 D and ~0.1 over three (3..5 D), a quarter of the
+#: 0.4 that separates Glauert's laminar -3/2 from the measured turbulent ~-1.1, so a fit over settled stations
+#: can tell them (and potential flow's 0) apart; (2) statistics -- for two independent halves the whole window's
+#: mean has a standard error of about half their difference, so 5 % bounds it near 2.5 %.  A window too short
+#: for the turbulence (a half-window mean whose own fluctuation exceeds 5 %) fails the test: then the run does
+#: not support an exponent, which is what the summary should say.  A front still arriving changes u_m by far
+#: more (it rises from ~0 in the first half).  Not tuned to any run.
+SETTLED_TOL = 0.05
+#: ... and both halves' u_m must reach UM_REACHED V0: a station the wall jet never reached has u_m ~ 0 in both
+#: halves, and the ratio of two small numbers is no steadiness test.  0.05 V0 is about a third of the u_m that a
+#: wall jet decaying like r^-1.1 (turbulent) or r^-1.5 (laminar) from this code's 0.6-0.9 V0 at 2 D carries at
+#: 7 D (0.09-0.23 V0).
+UM_REACHED = 0.05
 
 
 def jet_geometry(module) -> dict:
@@ -45,6 +80,27 @@ def mean_velocity(module) -> np.ndarray:
     if module.mean_u is not None and module.mean_count > 0:
         return module.mean_u / module.mean_count
     return module.primitives()["u"]
+
+
+def half_means(module) -> tuple[tuple[np.ndarray, np.ndarray] | None, str]:
+    """The mean velocity of the averaging window's first and second halves (gpucav/fluid/adapter.py: samples
+    before / from mean_split_time()), or None and why not."""
+    n, n2 = module.mean_count, module.mean_count2
+    if module.mean_u is None or n == 0:
+        return None, "no averaged samples (the run ended before probes.average_after): the final field, steadiness unknown"
+    if not module.mean_halves_known:
+        return None, "the halves of the averaging window are unknown (restarted from a checkpoint that cannot split them)"
+    if n2 == 0 or n2 >= n:
+        return None, f"one half of the averaging window holds no sample ({n - n2} + {n2} samples)"
+    return ((module.mean_u - module.mean_u2) / (n - n2), module.mean_u2 / n2), ""
+
+
+def station_settled(um1: float, um2: float, um: float, V0: float) -> tuple[float, bool]:
+    """A wall-jet station's half-window change (u_m(half 2) - u_m(half 1)) / u_m (NaN where a half is missing
+    or u_m <= 0) and whether it is settled: |change| <= SETTLED_TOL and both halves' u_m >= UM_REACHED V0."""
+    rel = (um2 - um1) / um if um > 0.0 and math.isfinite(um1) and math.isfinite(um2) else math.nan
+    ok = bool(math.isfinite(rel) and abs(rel) <= SETTLED_TOL and min(um1, um2) >= UM_REACHED * V0)
+    return rel, ok
 
 
 def _radial_lines(module, geo, u: np.ndarray):
@@ -93,9 +149,9 @@ def _half_width(r, prof, uc):
     return float(np.interp(0.5 * uc, [prof[j], prof[j - 1]], [r[j], r[j - 1]]))
 
 
-def _fit_power(x, y):
+def _fit_power(x, y, min_points: int = FIT_MIN_STATIONS):
     ok = np.isfinite(y) & (y > 0)
-    if ok.sum() < 2:
+    if ok.sum() < min_points:
         return math.nan
     return float(np.polyfit(np.log(x[ok]), np.log(y[ok]), 1)[0])
 
@@ -108,7 +164,8 @@ def _liquid_sound_speed(case, p: float) -> float:
     return math.sqrt(max(float(m.sound_speed_squared_rp(rho, p)), 0.0))
 
 
-def jet_report(module) -> dict[str, tuple[float, str]]:
+def jet_report(module, log_fit: bool = True) -> dict[str, tuple[float, str]]:
+    """The report's summary items (module docstring); ``log_fit``: log why the wall-jet exponents are NaN."""
     geo = jet_geometry(module)
     D, V0 = geo["D"], geo["V0"]
     case = module.case
@@ -122,6 +179,9 @@ def jet_report(module) -> dict[str, tuple[float, str]]:
     out["jet_mach"] = (V0 / _liquid_sound_speed(case, p_amb), "1")
     out["jet_theta_over_D"] = (case.fluid.boundaries.nozzle.theta / D, "1")
     out["jet_mean_samples"] = (float(module.mean_count), "1")
+    out["jet_mean_samples_half2"] = (float(module.mean_count2), "1")  # of them, at or after the split time
+    out["jet_mean_split_t"] = (module.mean_split_time(), "s")
+    out["jet_mean_halves_known"] = (float(module.mean_halves_known), "1")
     u = mean_velocity(module)
     r, x, ua, ur = _radial_lines(module, geo, u)
     uc = ua[:, 0]
@@ -147,12 +207,14 @@ def jet_report(module) -> dict[str, tuple[float, str]]:
     # wall jet: radial velocity profiles along the wall normal (n from the wall, increasing)
     n_wall = x.max() + 0.5 * (x[-1] - x[-2]) - x  # distance from the wall = standoff - x (cell centres)
     order = np.argsort(n_wall)
+    nn = n_wall[order]
     rd = r / D
-    um, nh = [], []
+    halves, why_halves = half_means(module)
+    ur_h = [_radial_lines(module, geo, uh)[3] for uh in halves] if halves is not None else None
+    um, nh, change = [], [], []
     for k in range(2, int(rd.max() - 0.25) + 1):
         i = int(np.argmin(np.abs(rd - k)))
         prof = ur[order, i]
-        nn = n_wall[order]
         j = int(np.argmax(prof))
         um_k = float(prof[j])
         tail = np.where(prof[j:] < 0.5 * um_k)[0]
@@ -165,12 +227,33 @@ def jet_report(module) -> dict[str, tuple[float, str]]:
         out[f"wall_jet_nhalf_r{k}D"] = (nh_k / D, "1")
         um.append((k, um_k))
         nh.append((k, nh_k))
+        if ur_h is not None:
+            change.append((k, float(np.max(ur_h[0][order, i])), float(np.max(ur_h[1][order, i])), um_k))
+        else:
+            change.append((k, math.nan, math.nan, um_k))
+    settled = {}
+    for k, um1, um2, um_k in change:
+        rel, ok = station_settled(um1, um2, um_k, V0)
+        out[f"wall_jet_um_half_change_r{k}D"] = (rel, "1")
+        settled[k] = ok
+    out["wall_jet_settled_count"] = (float(sum(settled.values())), "1")
     hw = float(r.max() + 0.5 * (r[-1] - r[-2])) / D  # the side boundary's distance [D]
-    fit = [(k, a, b) for (k, a), (_k, b) in zip(um, nh) if 3 <= k <= min(7.0, hw - 2.0)]
-    if len(fit) >= 2:
+    r_hi = min(FIT_R_MAX, hw - 2.0) + 1e-9  # (1e-9: hw is the side's distance up to round-off)
+    in_range = [k for k, _ in um if FIT_R_MIN <= k <= r_hi]
+    fit = [(k, a, b) for (k, a), (_k, b) in zip(um, nh) if k in in_range and settled[k]]
+    out["wall_jet_fit_count"] = (float(len(fit)), "1")
+    a_um = a_nh = math.nan
+    if len(fit) >= FIT_MIN_STATIONS:
         kk = np.array([f[0] for f in fit], float)
-        out["wall_jet_um_exponent"] = (_fit_power(kk, np.array([f[1] for f in fit])), "1")
-        out["wall_jet_nhalf_exponent"] = (_fit_power(kk, np.array([f[2] for f in fit])), "1")
+        a_um = _fit_power(kk, np.array([f[1] for f in fit]))
+        a_nh = _fit_power(kk, np.array([f[2] for f in fit]))
+    elif log_fit:
+        why = why_halves or ("stations not settled (|u_m(half 2) - u_m(half 1)| > %g of u_m, or u_m < %g V0): r / D = %s"
+                             % (SETTLED_TOL, UM_REACHED, ", ".join(str(k) for k in in_range if not settled[k]) or "-"))
+        log.warning("jet: wall-jet exponents not fitted (NaN): %d settled station(s) in %g <= r / D <= %g, %d needed; %s",
+                    len(fit), FIT_R_MIN, min(FIT_R_MAX, hw - 2.0), FIT_MIN_STATIONS, why)
+    out["wall_jet_um_exponent"] = (a_um, "1")
+    out["wall_jet_nhalf_exponent"] = (a_nh, "1")
     if module.shear is not None:
         m = module.shear.maps()
         cw = module.shear.coords
@@ -243,7 +326,7 @@ def jet_plots(module, out_dir, series: dict[str, np.ndarray]) -> list:
         axs[0].plot(ur_l[:, i] / V0, n_wall / D, label=f"r = {k} D")
     axs[0].set_ylim(0, min(2.0, n_wall.max() / D)), axs[0].set_xlabel("u_r / V0"), axs[0].set_ylabel("n / D (from wall)")
     axs[0].legend(fontsize=7)
-    rep = jet_report(module)
+    rep = jet_report(module, log_fit=False)
     for k in ks:
         ums.append(rep.get(f"wall_jet_um_r{k}D", (math.nan,))[0])
         nhs.append(rep.get(f"wall_jet_nhalf_r{k}D", (math.nan,))[0])
@@ -255,6 +338,12 @@ def jet_plots(module, out_dir, series: dict[str, np.ndarray]) -> list:
         axs[1].loglog(kk, nhs[0] * (kk / kk[0]) ** 0.9, "--", label="r^0.9")
         axs[1].loglog(kk, nhs[0] * (kk / kk[0]) ** -1.0, "-.", label="r^-1 (potential flow)")
     axs[1].set_xlabel("r / D"), axs[1].legend(fontsize=7)
+    steady = [k for k in ks if abs(rep.get(f"wall_jet_um_half_change_r{k}D", (math.nan,))[0]) <= SETTLED_TOL]
+    a, nfit = rep["wall_jet_um_exponent"][0], int(rep["wall_jet_fit_count"][0])
+    fitted = (f"u_m ~ r^{a:.2f} over {nfit} settled stations" if math.isfinite(a) else
+              f"no exponent: {nfit} settled station(s) in the fit range, {FIT_MIN_STATIONS} needed")
+    axs[1].set_title(f"u_m of the window's halves within {SETTLED_TOL:.0%} at r / D = "
+                     f"{', '.join(map(str, steady)) or 'none'}; {fitted}", fontsize=7)
     out.append(save_figure(fig, out_dir / "fig09_wall_jet_profiles.png"))
     hist = module.wall_history
     if len(hist) > 1:
