@@ -131,34 +131,43 @@ def probe_plan(s: Surface, X: np.ndarray, R: np.ndarray, d: float, *, geometry: 
             visc[idx] = 0.0
             a = s.face[idx] // 2
             sign = np.where(s.face[idx] % 2 == 1, 1.0, -1.0)
+            probes.append(_film_probes(s, X, R, d, x[idx, wall_axis], a, sign, s.local[idx], geometry, wall_axis))
             dirs = 2 if geometry == "3d" else 1
-            k0 = 2 * Q
-            extra = []
-            for j, qi in enumerate(idx):
-                ax = int(a[j])
-                others = [k for k in range(3) if k != ax] if geometry == "3d" else [1 - ax, 2]
-                cf = X + R[:, ax] * sign[j] * s.half
-                u, v = s.local[qi]
-                uv = (u, v)
-                for e in range(dirs):
-                    t = R[:, others[e]]
-                    tt = R[:, others[1 - e]] if dirs == 2 else np.zeros(3)
-                    base = cf + uv[1 - e] * s.half * tt if dirs == 2 else cf
-                    frac = 0.5 * (uv[e] + 1.0)
-                    for side, wgt in ((-1.0, 1.0 - frac), (1.0, frac)):
-                        pt = base + side * (s.half + d) * t
-                        pt[wall_axis] = max(x[qi, wall_axis], pt[wall_axis])
-                        extra.append(pt)
-                        rows.append(np.array([qi]))
-                        cols.append(np.array([k0 + len(extra) - 1]))
-                        wts.append(np.array([wgt / dirs]))
-            probes.append(np.array(extra))
+            frac = 0.5 * (s.local[idx, :dirs] + 1.0)  # (F, dirs): across the face in each direction
+            w = np.stack([1.0 - frac, frac], axis=-1) / dirs  # (F, dirs, 2): the low and the high edge
+            rows.append(np.repeat(idx, 2 * dirs))
+            cols.append(2 * Q + np.arange(w.size))
+            wts.append(w.reshape(-1))
     P = np.concatenate(probes)
     if wall is not None:
         P[:, wall_axis] = np.maximum(P[:, wall_axis], wall + 0.5 * h_wall)
     if geometry == "2d_axisymmetric":
         P[:, 0] = np.abs(P[:, 0])
     return ProbePlan(x, nw, P, np.concatenate(rows), np.concatenate(cols), np.concatenate(wts), visc)
+
+
+def _film_probes(s: Surface, X: np.ndarray, R: np.ndarray, d: float, x_wall: np.ndarray, a: np.ndarray,
+                 sign: np.ndarray, uv: np.ndarray, geometry: str, wall_axis: int) -> np.ndarray:
+    """(F * dirs * 2, 3) film probes of F film points on faces of normal axis a (body frame) and sign: per point,
+    per face direction e (3D: the two other axes in increasing order; planar: the other in-plane axis), the
+    liquid just outside the low and the high edge, at the point's position along the other direction
+    (3D), no lower than the point itself (x_wall: its wall-axis coordinate).  Same order and the same
+    float operations as a loop over points, directions and edges."""
+    cf = X + R[:, a].T * sign[:, None] * s.half  # (F, 3) face centres
+    if geometry == "3d":
+        dirs = 2
+        o0, o1 = np.where(a == 0, 1, 0), np.where(a == 2, 1, 2)  # the other two axes, increasing
+        t = np.stack([R[:, o0].T, R[:, o1].T], axis=1)  # (F, 2, 3): direction e's edge normal
+        tt = t[:, ::-1]  # the other direction's
+        base = cf[:, None, :] + (uv[:, ::-1] * s.half)[..., None] * tt  # (F, 2, 3)
+    else:
+        dirs = 1
+        t = R[:, 1 - a].T[:, None, :]  # (F, 1, 3)
+        base = cf[:, None, :]
+    step = np.array([-1.0, 1.0]) * (s.half + d)  # the low and the high edge
+    pt = base[:, :, None, :] + step[None, None, :, None] * t[:, :, None, :]  # (F, dirs, 2, 3)
+    pt[..., wall_axis] = np.maximum(x_wall[:, None, None], pt[..., wall_axis])
+    return pt.reshape(-1, 3)
 
 
 def integrate(plan: ProbePlan, s: Surface, X: np.ndarray, p_probe: np.ndarray, mu_probe: np.ndarray | None = None,
