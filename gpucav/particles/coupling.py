@@ -91,6 +91,7 @@ class FluidCoupling:
         self.faces = [wp.array(g.padded_faces[a].astype(self.np_real), dtype=real, device=dev) for a in range(3)]
         self.axisymmetric = geometry == "2d_axisymmetric"
         self.ramp_time = float(ramp_time)
+        self._buffers = None  # sample()'s device arrays (_probe_buffers)
 
     # ------------------------------------------------------------------ body -> fluid
     def strength(self, t: float) -> float:
@@ -143,7 +144,7 @@ class FluidCoupling:
     def sample(self, points: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(p (K,), mu (K,), grad u (K, 3, 3)) of the fluid at points (K, 3) [Pa, Pa s, 1/s]."""
         fl = self.fluid
-        dev, real = fl.device, fl.real
+        dev = fl.device
         K = len(points)
         points = np.array(points, dtype=float)
         flip = np.ones((K, 3))
@@ -151,10 +152,8 @@ class FluidCoupling:
             out = points[:, a] > c if side else points[:, a] < c
             points[out, a] = 2.0 * c - points[out, a]
             flip[out, a] = -1.0
-        pts = wp.array(points.astype(self.np_real), dtype=real, device=dev)
-        p = wp.zeros(K, dtype=real, device=dev)
-        mu = wp.zeros(K, dtype=real, device=dev)
-        grad = wp.zeros((K, 9), dtype=real, device=dev)
+        pts, p, mu, grad = self._probe_buffers(K)
+        pts.assign(points.astype(self.np_real))
         n0, n1, n2 = (len(c) for c in self.centres_np)
         wp.launch(self.k.sample_probes, dim=K, device=dev,
                   inputs=[fl.w, self.visc, fl.nmat, fl.dim, *self.centres, n0, n1, n2, pts],
@@ -163,6 +162,16 @@ class FluidCoupling:
         if self.mirrors:  # du_c/dx_b at the mirror point of a reflected probe: M G M
             G = G * flip[:, :, None] * flip[:, None, :]
         return p.numpy().astype(float), mu.numpy().astype(float), G
+
+    def _probe_buffers(self, K: int) -> tuple:
+        """The device arrays of sample() for K probes (points, p, mu, grad), kept while K stays the same (it
+        changes only when a face's film points change); sample_probes writes every output element, and sample()
+        copies what it reads back, so reusing them changes nothing."""
+        if self._buffers is None or self._buffers[0].shape[0] != K:
+            dev, real = self.fluid.device, self.fluid.real
+            self._buffers = (wp.zeros((K, 3), dtype=real, device=dev), wp.zeros(K, dtype=real, device=dev),
+                             wp.zeros(K, dtype=real, device=dev), wp.zeros((K, 9), dtype=real, device=dev))
+        return self._buffers
 
     def forces(self, rb: RigidBodies) -> tuple[np.ndarray, np.ndarray]:
         """Hydrodynamic force and moment about G of every body (n, 3) each, from the current fluid state."""

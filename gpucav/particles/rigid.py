@@ -29,25 +29,32 @@ import numpy as np
 # --------------------------------------------------------------------------- quaternions
 
 
+# index tables of the array forms below (each output element is computed by the same float operations, in the
+# same order, as the element-by-element formula in its docstring; only the number of numpy calls differs)
+_QM_ROW = np.array([[1], [2], [3]])
+_QM_COL = np.array([[1, 0, 3, 2], [2, 3, 0, 1], [3, 2, 1, 0]])
+_QM_SIGN = np.array([[-1.0, 1.0, -1.0, 1.0], [-1.0, 1.0, 1.0, -1.0], [-1.0, -1.0, 1.0, 1.0]])
+
+
 def quat_mul(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """Hamilton product of (..., 4) quaternions (w, x, y, z)."""
-    aw, ax, ay, az = a[..., 0], a[..., 1], a[..., 2], a[..., 3]
-    bw, bx, by, bz = b[..., 0], b[..., 1], b[..., 2], b[..., 3]
-    out = np.empty(np.broadcast_shapes(a.shape, b.shape))
-    out[..., 0] = aw * bw - ax * bx - ay * by - az * bz
-    out[..., 1] = aw * bx + ax * bw + ay * bz - az * by
-    out[..., 2] = aw * by - ax * bz + ay * bw + az * bx
-    out[..., 3] = aw * bz + ax * by - ay * bx + az * bw
-    return out
+    """Hamilton product of (..., 4) quaternions (w, x, y, z):
+    (aw bw - ax bx - ay by - az bz, aw bx + ax bw + ay bz - az by, aw by - ax bz + ay bw + az bx,
+    aw bz + ax by - ay bx + az bw), each summed left to right (a - b is a + (-b) in IEEE arithmetic)."""
+    P = a[..., :, None] * b[..., None, :]  # (..., 4, 4) products a_i b_j
+    G = P[..., _QM_ROW, _QM_COL] * _QM_SIGN  # (..., 3, 4) the 2nd, 3rd and 4th terms with their signs
+    # C order like the element-by-element form's np.empty: a reduction or matmul downstream sums in memory order
+    return np.ascontiguousarray(((P[..., 0, :] + G[..., 0, :]) + G[..., 1, :]) + G[..., 2, :], dtype=float)
+
+
+_CR_1, _CR_2 = np.array([1, 2, 0]), np.array([2, 0, 1])
 
 
 def cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """a x b over the last axis (np.cross without its axis handling, which dominated a body step)."""
-    out = np.empty(np.broadcast_shapes(a.shape, b.shape))
-    out[..., 0] = a[..., 1] * b[..., 2] - a[..., 2] * b[..., 1]
-    out[..., 1] = a[..., 2] * b[..., 0] - a[..., 0] * b[..., 2]
-    out[..., 2] = a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]
-    return out
+    """a x b over the last axis, (a1 b2 - a2 b1, a2 b0 - a0 b2, a0 b1 - a1 b0) (np.cross without its axis
+    handling, which dominated a body step)."""
+    # (advanced indexing puts the indexed axis first in memory: back to C order, which the sums over the
+    # contact points and the quadrature points after it go by)
+    return np.ascontiguousarray(a[..., _CR_1] * b[..., _CR_2] - a[..., _CR_2] * b[..., _CR_1], dtype=float)
 
 
 def quat_from_rotvec(r: np.ndarray) -> np.ndarray:
@@ -57,19 +64,25 @@ def quat_from_rotvec(r: np.ndarray) -> np.ndarray:
     return np.concatenate([np.cos(0.5 * ang), s * r], axis=-1)
 
 
+_QR_DA, _QR_DB = np.array([2, 1, 1]), np.array([3, 3, 2])  # diagonal: y y + z z, x x + z z, x x + y y
+_QR_AI, _QR_AJ = np.array([1, 1, 2]), np.array([2, 3, 3])  # x y, x z, y z
+_QR_BI, _QR_BJ = np.array([0, 0, 0]), np.array([3, 2, 1])  # w z, w y, w x
+_QR_D = np.array([0, 1, 2])
+_QR_PI, _QR_PJ = np.array([1, 0, 2]), np.array([0, 2, 1])  # R10, R02, R21 = 2 (a + b)
+_QR_MI, _QR_MJ = np.array([0, 2, 1]), np.array([1, 0, 2])  # R01, R20, R12 = 2 (a - b)
+
+
 def quat_to_matrix(q: np.ndarray) -> np.ndarray:
-    """(..., 3, 3) rotation matrices (body -> world) of unit quaternions (..., 4)."""
-    w, x, y, z = q[..., 0], q[..., 1], q[..., 2], q[..., 3]
+    """(..., 3, 3) rotation matrices (body -> world) of unit quaternions (..., 4):
+    R00 = 1 - 2 (y y + z z), R11 = 1 - 2 (x x + z z), R22 = 1 - 2 (x x + y y), R01 = 2 (x y - w z),
+    R10 = 2 (x y + w z), R02 = 2 (x z + w y), R20 = 2 (x z - w y), R12 = 2 (y z - w x), R21 = 2 (y z + w x)."""
+    q = np.asarray(q)
+    P = q[..., :, None] * q[..., None, :]  # (..., 4, 4) products q_i q_j
+    a, b = P[..., _QR_AI, _QR_AJ], P[..., _QR_BI, _QR_BJ]
     R = np.empty(q.shape[:-1] + (3, 3))
-    R[..., 0, 0] = 1 - 2 * (y * y + z * z)
-    R[..., 0, 1] = 2 * (x * y - w * z)
-    R[..., 0, 2] = 2 * (x * z + w * y)
-    R[..., 1, 0] = 2 * (x * y + w * z)
-    R[..., 1, 1] = 1 - 2 * (x * x + z * z)
-    R[..., 1, 2] = 2 * (y * z - w * x)
-    R[..., 2, 0] = 2 * (x * z - w * y)
-    R[..., 2, 1] = 2 * (y * z + w * x)
-    R[..., 2, 2] = 1 - 2 * (x * x + y * y)
+    R[..., _QR_D, _QR_D] = 1 - 2 * (P[..., _QR_DA, _QR_DA] + P[..., _QR_DB, _QR_DB])
+    R[..., _QR_PI, _QR_PJ] = 2 * (a + b)
+    R[..., _QR_MI, _QR_MJ] = 2 * (a - b)
     return R
 
 
@@ -156,6 +169,8 @@ class RigidBodies:
                  wall_axis: int = 2, wall_position: float = 0.0, gravity=(0.0, 0.0, 0.0),
                  lin_mask=None, ang_mask=None):
         n = len(props)
+        self._rotation: tuple[bytes, np.ndarray | None] = (b"", None)  # rotation(): (q bytes, R)
+        self._omega: tuple[bytes, np.ndarray | None] = (b"", None)  # omega(): (q and L bytes, omega)
         self.props = props
         self.n = n
         self.mass = np.array([p.mass for p in props])
@@ -186,16 +201,32 @@ class RigidBodies:
 
     # ------------------------------------------------------------ kinematics
     def rotation(self) -> np.ndarray:
-        return quat_to_matrix(self.q)
+        """(n, 3, 3) body -> world rotations of the current orientation q; read-only, kept while q's bytes stay
+        the same (a coupled step asks for it about six times at one pose)."""
+        key = self.q.tobytes()
+        if self._rotation[0] != key:
+            R = quat_to_matrix(self.q)
+            R.flags.writeable = False
+            self._rotation = (key, R)
+        return self._rotation[1]
 
     def _inertia_world(self, q=None) -> np.ndarray:
         R = quat_to_matrix(self.q if q is None else q)
         return R @ (self.inertia[:, :, None] * np.swapaxes(R, 1, 2))
 
     def omega(self, q=None, L=None) -> np.ndarray:
-        """World angular velocity omega = R I^-1 R^T H [rad/s] (n, 3)."""
-        R = quat_to_matrix(self.q if q is None else q)
-        L = self.L if L is None else L
+        """World angular velocity omega = R I^-1 R^T H [rad/s] (n, 3); of the current state (no q, no L): read-only,
+        kept while q's and L's bytes stay the same."""
+        if q is None and L is None:
+            key = self.q.tobytes() + self.L.tobytes()
+            if self._omega[0] != key:
+                w = self._omega_of(self.rotation(), self.L)
+                w.flags.writeable = False
+                self._omega = (key, w)
+            return self._omega[1]
+        return self._omega_of(quat_to_matrix(self.q if q is None else q), self.L if L is None else L)
+
+    def _omega_of(self, R: np.ndarray, L: np.ndarray) -> np.ndarray:
         body = (np.swapaxes(R, 1, 2) @ L[..., None])[..., 0] / self.inertia
         return (R @ body[..., None])[..., 0] * self.ang_mask
 
