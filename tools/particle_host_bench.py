@@ -92,17 +92,20 @@ def main(argv=None) -> int:
     ap.add_argument("--mode", choices=("run", "loop"), default="run")
     ap.add_argument("--steps", type=int, default=40)
     ap.add_argument("--repeats", type=int, default=5, help="loop mode: repetitions of --steps calls")
+    ap.add_argument("--device", default="cpu", help="cpu (default) or cuda; on cuda, sample's reads wait for the device "
+                    "(run mode: for the fluid step queued before it too)")
     ap.add_argument("--json", default=None)
     a = ap.parse_args(argv)
     params = dict(p.split("=", 1) for p in (a.param or ["cell=0.8e-6"]))
     sets = ["output.samples=2", "output.plots=false", "output.checkpoints=0", "output.vtk_frames=0"] + a.sets
     case = cases.build(a.case, cases.parse_sets(sets), params)
-    device = select("cpu")
+    device = select(a.device)
     sim = build_simulation(case, device)
     pm = sim.particles
     timers = Timers()
     timers.install()
-    out = {"case": a.case, "params": params, "mode": a.mode, "steps": a.steps, "code": str(Path.cwd())}
+    out = {"case": a.case, "params": params, "mode": a.mode, "steps": a.steps, "code": str(Path.cwd()),
+           "device": a.device}
     if a.mode == "run":
         timers.on = False
         # the loop of Simulation.advance by steps (no output events): one untimed step first (kernel loads)
@@ -141,7 +144,7 @@ def main(argv=None) -> int:
                                     wall_axis=pm.coupling.wall_axis, wall=pm.coupling.wall, h_wall=pm.coupling.h_wall)
         film = {"quadrature_points": len(plan.x), "probes": len(plan.probes), "film_points": int((plan.viscous == 0).sum())}
     out["plan"] = film
-    print(f"{a.case} {params} mode {a.mode}, {a.steps} steps, code {out['code']}, plan {film}")
+    print(f"{a.case} {params} on {a.device}, mode {a.mode}, {a.steps} steps, code {out['code']}, plan {film}")
     print(f"{'part':<14} {'wall us/step':>13} {'cpu us/step':>12} {'calls/step':>10}")
     for k, v in out["per_step"].items():
         print(f"{k:<14} {v['wall_us']:13.1f} {v['cpu_us']:12.1f} {v['calls_per_step']:10.2f}")
