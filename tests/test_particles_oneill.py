@@ -126,8 +126,9 @@ def test_sphere_on_wall_in_shear_flow_gpu():
     """The issue's resolution: 10 cells per radius, box 20 a (x period, H, mirror spacing).  Penalty measure within
     the issue's 10 % of O'Neill (CPU at box 8 a: +5 % torque at 4 cells, +2 % at 6, converging); surface measure
     within 20 % (the probe extrapolation alone: -4 to -8 % at 10 cells; but on the CPU at box 6 a the surface
-    loads went 0.84 / 0.79 -> 0.81 / 0.76 from 6 to 8 cells, so this part may fail).  Not yet run on a GPU
-    with INSET_VISCOUS (with the inset 1/2 of before, H200 e7500bb: penalty F 0.879, T 0.788)."""
+    loads went 0.84 / 0.79 -> 0.81 / 0.76 from 6 to 8 cells, so this part may fail).  On an H200 at 6091624 (2026-12-25, with INSET_VISCOUS): penalty F 0.985, T 0.980,
+    surface F 0.890, T 0.829 (docs/bench/h200_oneill10_6091624_2026-12-25.log); with the inset 1/2 of before
+    (H200 e7500bb): penalty F 0.879, T 0.788."""
     if not wp.is_cuda_available():
         pytest.skip("needs CUDA")
     r = sphere_in_shear(10, box_radii=20.0, device="cuda:0")
