@@ -199,7 +199,10 @@ V)  # issues 14 / 16 / 15, one call (BUDGET=590; steps done in an earlier V call
     # ~170 s; the BEM stage comes from .gpu/fig32_bem when carried, else it runs here first, ~60 s of host CPU),
     # the O'Neill sphere at 10 cells per radius at this commit (~100 s: the loads over O'Neill's)
   post13
-  [[ -f /tmp/runs/demo3d/summary.json ]] || TAIL=40 step demo3d 200 $G run cleaning_demo --device cuda --no-progress --set output.vtk_frames=0 --set output.checkpoints=4 --out /tmp/runs/demo3d --param full3d=true
+  # session 11 (H200, 6091624): not finished within 200 s (no log line past Taichi's start): now a wall limit
+  # (DWL, default 360 s) with a checkpoint, and a later V call on the same warm machine goes on from it
+  DCK=/tmp/runs/demo3d/checkpoints/wall_limit.h5; DWL=${DWL:-360}
+  [[ -f /tmp/runs/demo3d/summary.json ]] || TAIL=40 step demo3d $((DWL + 60)) $G run cleaning_demo --device cuda --set output.vtk_frames=0 --set output.checkpoints=4 --out /tmp/runs/demo3d --param full3d=true --wall-limit "$DWL" $([[ -f $DCK ]] && echo --restart $DCK)
   [[ -f /tmp/runs/demo3d/summary.json && ! -f /tmp/runs/demo3d/slices.png ]] && TAIL=3 step demo3d_slices 60 python3 tools/checkpoint_slices.py /tmp/runs/demo3d /tmp/runs/demo3d/slices.png --device cuda
   F32=/tmp/runs/fig32_35_gpu; mkdir -p $F32
   [[ -f .gpu/fig32_bem/bem/checkpoints/final.h5 && ! -d $F32/bem ]] && cp -r .gpu/fig32_bem/bem $F32/
