@@ -20,7 +20,9 @@ step() {  # step NAME LIMIT cmd...
   if (( left < lim + 5 )); then echo "=== $name SKIPPED (left ${left} s < ${lim} s)"; return 3; fi
   echo "=== $name"; local t0=$(date +%s)
   timeout "$lim" "$@" > "$OUT/$name.log" 2>&1; local rc=$?
-  echo "rc=$rc $(( $(date +%s) - t0 )) s"; tail -n "${TAIL:-20}" "$OUT/$name.log" | cut -c1-300
+  # (tr: a progress bar writes '\r' without '\n', so its whole run is one line whose first 300 characters
+  # are its oldest updates; split at '\r' the tail shows the latest update and the lines after it)
+  echo "rc=$rc $(( $(date +%s) - t0 )) s"; tr '\r' '\n' < "$OUT/$name.log" | tail -n "${TAIL:-20}" | cut -c1-300
   return $rc  # so that `step ... && cp ...` marks a step done only when it succeeded
 }
 G="python3 -m gpucav.cli"
@@ -194,8 +196,8 @@ T)  # issue 13: the 3D jet at 24 cells/D with the liquid's sound speed lowered t
   TAIL=6 step fig08_3d_c500 $((WL + 60)) $G run fig08_submerged_jet --device cuda --no-progress --set output.vtk_frames=0 --set "fluid.probes.points=$PTS" --out /tmp/runs/fig08_3d_c500 --wall-limit "$WL" $JET08C ${RESTART08C:+--restart "$RESTART08C"}
   ;;
 V)  # issues 14 / 16 / 15, one call (BUDGET=590; steps done in an earlier V call are skipped): R's post13 if it
-    # did not fit there (~150 s), the 3D cleaning demo (--param full3d=true, ~11k steps, ~130 s), the Figs. 32-35
-    # chain at paper resolution (512^2 r-z fluid, 2.5 um MPM cells, 100 um VS layer, float64: ~5k fluid steps,
+    # did not fit there (~150 s), the 3D cleaning demo (--param full3d=true, ~27k steps by the CPU's dt, under the
+    # wall limit DWL below), the Figs. 32-35 chain at paper resolution (512^2 r-z fluid, 2.5 um MPM cells, 100 um VS layer, float64: ~5k fluid steps,
     # ~170 s; the BEM stage comes from .gpu/fig32_bem when carried, else it runs here first, ~60 s of host CPU),
     # the O'Neill sphere at 10 cells per radius at this commit (~100 s: the loads over O'Neill's)
   post13
