@@ -54,7 +54,9 @@ def main() -> int:
         names = list(runs)
         ref = runs[names[0]]
         for n in names[1:]:
-            diff = [(k, ref[k]["value"], runs[n][k]["value"]) for k in ref if ref[k] != runs[n].get(k)]
+            keys = list(ref) + [k for k in runs[n] if k not in ref]  # a key in one summary only differs too
+            diff = [(k, ref.get(k, {}).get("value", "(missing)"), runs[n].get(k, {}).get("value", "(missing)"))
+                    for k in keys if ref.get(k) != runs[n].get(k)]
             bad += bool(diff)
             print(f"cfl {c}: {names[0]} vs {n}: {'bitwise' if not diff else f'{len(diff)} keys differ'}")
             for k, x, y in diff:
