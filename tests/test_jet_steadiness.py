@@ -142,3 +142,17 @@ def test_halves_through_checkpoints():
     later.load_state_dict(d_end)
     assert later.mean_halves_known is True and later.mean_count2 == 0 and later.mean_u2 is None
     assert later.mean_split_time() > case.time.t_end
+
+
+def test_jet_plots_draw_with_the_steadiness_title(tmp_path):
+    """jet_plots (the fig09 panel's title names the settled stations and the fit) runs on a split window and on
+    one with too few settled stations; the goldens run with plots off, so nothing else draws it (~1 s, Agg)."""
+    from gpucav.fluid.jetstats import jet_plots
+
+    for sub, gain_from in (("fit", 5.5), ("nan", 4.5)):
+        out = tmp_path / sub
+        out.mkdir()
+        files = jet_plots(_sampled(_case(), gain_from=gain_from, gain=1.2), out, {})
+        names = {p.name for p in files}
+        assert "fig09_wall_jet_profiles.png" in names, names
+        assert all(p.is_file() and p.stat().st_size > 1000 for p in files)
