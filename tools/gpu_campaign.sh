@@ -205,7 +205,7 @@ V)  # issues 14 / 16 / 15, one call (BUDGET=590; steps done in an earlier V call
   # (DWL, default 360 s) with a checkpoint, and a later V call on the same warm machine goes on from it
   # (the CPU takes 279 steps for its first 60 ns, dt 2.2e-10 s, so ~27k steps to t_end 5.8 us, not the ~11k thought)
   DCK=/tmp/runs/demo3d/checkpoints/wall_limit.h5; DWL=${DWL:-360}
-  [[ -f /tmp/runs/demo3d/summary.json ]] || TAIL=40 step demo3d $((DWL + 60)) $G run cleaning_demo --device cuda --set output.vtk_frames=0 --set output.checkpoints=4 --out /tmp/runs/demo3d --param full3d=true --wall-limit "$DWL" $([[ -f $DCK ]] && echo --restart $DCK)
+  [[ -f /tmp/runs/demo3d/summary.json ]] || TAIL=40 step demo3d $((DWL + 120)) $G run cleaning_demo --device cuda --set output.vtk_frames=0 --set output.checkpoints=4 --out /tmp/runs/demo3d --param full3d=true --wall-limit "$DWL" $([[ -f $DCK ]] && echo --restart $DCK)
   [[ -f /tmp/runs/demo3d/summary.json && ! -f /tmp/runs/demo3d/slices.png ]] && TAIL=3 step demo3d_slices 60 python3 tools/checkpoint_slices.py /tmp/runs/demo3d /tmp/runs/demo3d/slices.png --device cuda
   F32=/tmp/runs/fig32_35_gpu; mkdir -p $F32
   [[ -f .gpu/fig32_bem/bem/checkpoints/final.h5 && ! -d $F32/bem ]] && cp -r .gpu/fig32_bem/bem $F32/
