@@ -230,15 +230,26 @@ def run_case(case: Case, out_dir: str | Path, device, *, restart: str | Path | N
     bar = _progress(case.time.t_end, sim.t) if progress and root else None
     if bar is not None:
         sim.on_progress = bar.update_to
+    def partial_series() -> None:
+        # a run stopped early still leaves its series so far in series.h5 (rewritten whole by the run that
+        # finishes it from the checkpoint): a chained GPU run cut later, or a blow-up, keeps what it sampled
+        if root:
+            try:
+                h5.write_series(out / "series.h5", sim.series_arrays(), sim.units)
+            except Exception:  # never mask the stop itself
+                log.exception("could not write the series so far")
+
     try:
         sim.advance()
     except BlowUp as e:
         e.checkpoint = str(checkpoint(out / "checkpoints" / "blowup.h5"))
         stamp_stop("blowup")
+        partial_series()
         raise
     except WallLimit as e:
         e.checkpoint = str(checkpoint(out / "checkpoints" / "wall_limit.h5"))
         stamp_stop("wall_limit")
+        partial_series()
         raise
     except Exception as e:
         if comm is not None and not isinstance(e, ConfigError):

@@ -136,6 +136,10 @@ def test_wall_limit_checkpoints_and_restart_finishes_the_same_run(tmp_path, caps
     from gpucav.io import h5
     state, _ = h5.read_checkpoint(ckpt)
     assert int(state["sim/step"]) == 3
+    with h5py.File(full / "series.h5") as fa, h5py.File(part / "series.h5") as fb:  # the series so far is kept
+        n = len(fb["R"])
+        assert 1 <= n < len(fa["R"])
+        np.testing.assert_array_equal(fa["R"][:n], fb["R"][()])
     monkeypatch.undo()
     assert _run([*args, "--out", str(part), "--restart", str(ckpt)]) == 0
     a, b = (json.loads((d / "summary.json").read_text()) for d in (full, part))
