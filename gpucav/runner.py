@@ -306,13 +306,13 @@ class _Bar:
 
         self.t_end = t_end
         self.bar = tqdm(total=1000, initial=int(1000 * t0 / t_end), delay=2.0, unit="‰", leave=False,
-                        bar_format="{l_bar}{bar}| t={postfix} [{elapsed}<{remaining}]")
+                        bar_format="{l_bar}{bar}| [{elapsed}<{remaining}]")
         self.last = self.bar.n
 
     def update_to(self, t: float) -> None:
         n = int(1000 * t / self.t_end)
         if n > self.last:
-            self.bar.set_postfix_str(f"{t:.3e} s", refresh=False)
+            self.bar.set_description_str(f"t={t:.3e} s", refresh=False)  # ({postfix} would print "t=, ...")
             self.bar.update(n - self.last)
             self.last = n
 
