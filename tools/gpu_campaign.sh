@@ -29,6 +29,9 @@ G="python3 -m gpucav.cli"
 PTALL="python3 -m pytest -q -m gpu -p no:cacheprovider --tb=short -rf"  # every failure reported
 PT="$PTALL --maxfail=4"  # A, B, C stop after the 4th
 R13=/tmp/runs/fig13_3d24
+# the gpu tests of session 10's kernels (X, XT, XR; XR leaves out test_sweep.py: its one-GPU sweep is no check of a
+# kernel a long run uses, and it failed at 5e-16 on an H200 at 6091624)
+S10TESTS="tests/test_fluid_step_rates.py tests/test_gpu_parity.py tests/test_relax_energy.py tests/test_nuclei_coupled.py tests/test_nuclei_conversion.py tests/test_nuclei_self_correction.py"
 ARGS13="--param dim3=true --param cells_per_d=24 --param half_width=4 --param host_density=3e12 --param sigma=0.3 --param t_flow=20 --param rms_after=10 --param events_after=13 --param precision=float32 --set output.checkpoints=5"
 post13() {  # after R's run: Figs. 11-12 from its checkpoints (no VTK here) and the kernel times of a late state
   [[ -f $R13/summary.json ]] || return 0
@@ -239,11 +242,11 @@ X)  # session 11 first (~300-420 s): session 10's kernels on CUDA before any lon
   TAIL=16 step step_bench08 200 python3 tools/step_kernel_bench.py fig08_submerged_jet $JET08 --reps 20
   TAIL=12 step step_bench97 120 python3 tools/step_kernel_bench.py rayleigh_collapse_compressible_3d --set fluid.axes.0.cells=97 --set fluid.axes.1.cells=97 --set fluid.axes.2.cells=97 --set precision=float32 --set fluid.viscous=true --set fluid.materials.0.viscosity=1e-3 --set fluid.materials.1.viscosity=1.8e-5 --reps 20
   TAIL=22 step kprof08 120 python3 tools/kernel_profile.py fig08_submerged_jet $JET08
-  TAIL=16 step cuda_s10 240 $PTALL tests/test_fluid_step_rates.py tests/test_gpu_parity.py tests/test_relax_energy.py tests/test_sweep.py tests/test_nuclei_coupled.py tests/test_nuclei_conversion.py tests/test_nuclei_self_correction.py
+  TAIL=16 step cuda_s10 240 $PTALL $S10TESTS tests/test_sweep.py
   TAIL=20 step nuclei_kbench 300 python3 tools/nuclei_kernel_bench.py --device cuda --n 256 --count 1000000 --reps 10 --sample-regs 0 --step-regs 0
   ;;
 XT)  # the gpu tests of session 10's kernels alone (X's cuda_s10: rates, parity, relaxation, sweep, nuclei), ~150 s
-  TAIL=16 step cuda_s10 240 $PTALL tests/test_fluid_step_rates.py tests/test_gpu_parity.py tests/test_relax_energy.py tests/test_sweep.py tests/test_nuclei_coupled.py tests/test_nuclei_conversion.py tests/test_nuclei_self_correction.py
+  TAIL=16 step cuda_s10 240 $PTALL $S10TESTS tests/test_sweep.py
   ;;
 XB)  # X's and X2's timings without the tests: the fluid step kernels (jet), the nuclei kernels old vs new, issue 11's bench
   JET08="--param dim3=true --param cells_per_d=24 --param half_width=8 --param wall_stretch=2.2 --param precision=float32"
@@ -255,7 +258,7 @@ XR)  # session 11, when the 30 min cannot hold X and R whole: the gpu tests of s
      # kernels and update_stage's skipped rows among them) first, then R from t = 0 with the rest of this call as its
      # wall limit (call R next with RESTART13, as R's comment says).  A failed test skips R: no long run on a kernel
      # that failed on CUDA.
-  TAIL=16 step cuda_s10 240 $PTALL tests/test_fluid_step_rates.py tests/test_gpu_parity.py tests/test_relax_energy.py tests/test_nuclei_coupled.py tests/test_nuclei_conversion.py tests/test_nuclei_self_correction.py; TRC=$?
+  TAIL=16 step cuda_s10 240 $PTALL $S10TESTS; TRC=$?
   WL=$(( BUDGET - ($(date +%s) - T0) - 100 ))
   (( TRC == 0 && WL > 120 )) && TAIL=12 step fig13_3d24 $((WL + 90)) $G run fig13_cavitating_jet --device cuda --no-progress --set output.vtk_frames=0 --out $R13 --wall-limit "$WL" $ARGS13
   ;;
