@@ -248,7 +248,9 @@ X)  # session 11 first (~300-420 s): session 10's kernels on CUDA before any lon
 XT)  # the gpu tests of session 10's kernels alone (X's cuda_s10: rates, parity, relaxation, sweep, nuclei), ~150 s
   TAIL=16 step cuda_s10 240 $PTALL $S10TESTS tests/test_sweep.py
   ;;
-XB)  # X's and X2's timings without the tests: the fluid step kernels (jet), the nuclei kernels old vs new, issue 11's bench
+XB)  # X's and X2's timings without the tests: the fluid step kernels (jet), the nuclei kernels old vs new, issue 11's bench;
+     # first (~60 s) whether sod repeats bit for bit on CUDA in one process and in a fresh one (the one-GPU sweep test)
+  TAIL=30 step repeat 120 python3 tools/cuda_repeat_check.py --device cuda --cfl 0.4 0.5
   JET08="--param dim3=true --param cells_per_d=24 --param half_width=8 --param wall_stretch=2.2 --param precision=float32"
   TAIL=16 step step_bench08 200 python3 tools/step_kernel_bench.py fig08_submerged_jet $JET08 --reps 20
   TAIL=10 step bench_nuclei 280 $G bench nuclei --device cuda --arg n=256 --arg "nuclei=[10000,100000,1000000,10000000]" --json "$OUT/bench_nuclei.json"
