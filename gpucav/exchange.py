@@ -219,7 +219,7 @@ class DeviceExchange:
         self.applied = True
 
     def to_fluid(self, coating, fluid, t: float = math.nan) -> None:
-        """(A non-finite coating velocity is not checked here: the coating's next advance stops on it.)"""
+        """(A non-finite coating velocity is not checked here: CoatingMPM.advance raises before it returns.)"""
         if not (self.two_way and self.apply):
             return  # one-way: the wall stays rigid (its velocity array stays zero)
         mpm = self.mpm

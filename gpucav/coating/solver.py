@@ -334,7 +334,7 @@ class CoatingMPM:
         self._vmax_host = float(self.vmax.to_numpy()[0])
         self.vmax.from_numpy(np.zeros(1, self.np_fp))
         if not math.isfinite(self._vmax_host):
-            raise BlowUp("coating", self.substeps, t, "-", "non-finite particle velocity")
+            raise self._blowup(t)
         n = max(1, int(math.ceil(dt / self.stable_dt() * (1.0 - 1e-12))))
         h = dt / n
         for i in range(n):
@@ -342,7 +342,32 @@ class CoatingMPM:
             if self.table is not None:
                 self.set_pressure_profile(self.table.r, self.table.profile(t_i))
             self.substep(h, self.pscale if self.fluid_load else self.synthetic_scale(t_i))
+        # checked again here, before the caller hands the surface velocity to the fluid (one scalar read;
+        # vmax keeps accumulating until the next advance reads and resets it, so the sub-step is unchanged)
+        if not math.isfinite(float(self.vmax.to_numpy()[0])):
+            raise self._blowup(t + dt)
         return n
+
+    def _blowup(self, t: float) -> BlowUp:
+        """BlowUp for a non-finite particle velocity, saying where it is and how squeezed the particles are.
+
+        A NaN velocity does not show in the positions: g2p clamps x to the grid, and a NaN lands on the
+        clamp (r = 1e-3 dx, z = -2 dx), so a blown-up top particle reads as a pit 2 dx below the substrate.
+        """
+        x, v, J = self.x.to_numpy(), self.v.to_numpy(), self.J.to_numpy()
+        live = (self.state.to_numpy() & K.FAILED) == 0
+        bad = live & ~np.isfinite(v).all(axis=1)
+        x0 = self.x0.to_numpy()
+        where = "-"
+        if bad.any():
+            i = np.flatnonzero(bad)
+            k = i[np.argmin(np.hypot(x0[i, 0], x0[i, -1]))]
+            where = (f"{int(bad.sum())} particles, one starting at x0 = ({', '.join(f'{c:.3e}' for c in x0[k])}) m "
+                     f"({'top face' if self.state.to_numpy()[k] & K.TOP else 'interior'})")
+        ok = live & ~bad & np.isfinite(J)
+        jmin = float(J[ok].min()) if ok.any() else math.nan
+        return BlowUp("coating", self.substeps, t, where,
+                      f"non-finite particle velocity (smallest finite particle J = det F: {jmin:.3g})")
 
     # ------------------------------------------------------------ queries
     def top_surface(self) -> np.ndarray:

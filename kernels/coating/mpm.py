@@ -501,7 +501,19 @@ def g2p(x: ND, x0: ND, v: ND, C: ND, F: ND, be: ND, J: ND, state: ND, gv: ND,
             else:
                 bm = f @ be[p] @ f.transpose()
                 be[p] = 0.5 * (bm + bm.transpose())
-            ti.atomic_max(vmax[0], vn.norm())
+            ti.atomic_max(vmax[0], _finite_or_inf(vn.norm()))
+
+
+@ti.func
+def _finite_or_inf(a):
+    """a, or +inf where a is NaN or infinite.  atomic_max drops a NaN operand (x86 and CUDA max), so a NaN
+    velocity never reached vmax and the driver's finiteness check missed it (fig32-blowup notes); the test is
+    on the exponent bits of a's float64 value, which fast math cannot fold away as it may a != a."""
+    bits = ti.bit_cast(ti.cast(a, ti.f64), ti.u64)
+    out = a
+    if (bits >> ti.u64(52)) & ti.u64(0x7FF) == ti.u64(0x7FF):
+        out = ti.math.inf
+    return out
 
 
 @ti.func
