@@ -46,3 +46,13 @@ def test_nan_inside_an_advance_stops_before_it_returns(cpu_device):
     m.tau.from_numpy(tau)
     with pytest.raises(BlowUp, match=r"non-finite particle velocity .*particles, one starting at x0"):
         m.advance(2e-9, 2e-9)
+
+
+@pytest.mark.gpu
+def test_nan_velocity_stops_the_next_advance_on_cuda():
+    """The same on CUDA, where g2p's non-finite test (the float's exponent bits) must survive the CUDA build."""
+    from gpucav.device import cuda_available, select
+
+    if not cuda_available():
+        pytest.skip("needs a CUDA device")
+    test_nan_velocity_stops_the_next_advance(select("cuda"))

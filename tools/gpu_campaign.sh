@@ -212,9 +212,10 @@ V)  # issues 14 / 16 / 15, one call (BUDGET=590; steps done in an earlier V call
   [[ -f /tmp/runs/demo3d/summary.json && ! -f /tmp/runs/demo3d/slices.png ]] && TAIL=3 step demo3d_slices 60 python3 tools/checkpoint_slices.py /tmp/runs/demo3d /tmp/runs/demo3d/slices.png --device cuda
   F32=/tmp/runs/fig32_35_gpu; mkdir -p $F32
   [[ -f .gpu/fig32_bem/bem/checkpoints/final.h5 && ! -d $F32/bem ]] && cp -r .gpu/fig32_bem/bem $F32/
-  # F32T=50e-6 (or 25e-6) in a later call: the next layer (~170 s each; the tool skips a thickness whose run has a
+  # F32C: the MPM cell (10e-6 since session 11: at 2.5e-6 F-bar's unstiffened particle J let the VS layer's MPM turn
+  # NaN at +3.8 us on an H200, /work/notes/fig32-blowup.md); F32T=50e-6 (or 25e-6) in a later call: the next layer (~170 s each; the tool skips a thickness whose run has a
   # summary and reuses the BEM stage; the figure then holds every finished thickness)
-  TAIL=12 step fig32 240 python3 tools/fig32_35_study.py $F32 --device cuda --thickness ${F32T:-100e-6} --param cells=512 --param coating_cell=2.5e-6 --set output.vtk_frames=0
+  TAIL=12 step fig32 240 python3 tools/fig32_35_study.py $F32 --device cuda --thickness ${F32T:-100e-6} --param cells=512 --param coating_cell=${F32C:-10e-6} --set output.vtk_frames=0
   [[ -f /tmp/runs/oneill10.log ]] || { TAIL=3 step oneill10 150 python3 -c "import sys; sys.path.insert(0, 'tests'); from test_particles_oneill import sphere_in_shear; print(sphere_in_shear(10, box_radii=20.0, device='cuda:0'))" && cp "$OUT/oneill10.log" /tmp/runs/oneill10.log; }
   ;;
 W)  # issue 15: one bubble-particle run per call in 3D at 16 cells across the 13 um cube (cell 0.8 um, 454k-543k
@@ -247,6 +248,9 @@ X)  # session 11 first (~300-420 s): session 10's kernels on CUDA before any lon
   ;;
 XT)  # the gpu tests of session 10's kernels alone (X's cuda_s10: rates, parity, relaxation, sweep, nuclei), ~150 s
   TAIL=16 step cuda_s10 240 $PTALL $S10TESTS tests/test_sweep.py
+  # session 11's g2p (937dc51: a non-finite particle speed feeds vmax +inf) on CUDA: the coating parity tests and the
+  # CUDA NaN-stop test (~100 s)
+  TAIL=14 step par_coating 200 $PT tests/test_gpu_parity_coating.py tests/test_coating_blowup.py
   ;;
 XB)  # X's and X2's timings without the tests: the fluid step kernels (jet), the nuclei kernels old vs new, issue 11's bench;
      # first (~60 s) whether sod repeats bit for bit on CUDA in one process and in a fresh one (the one-GPU sweep test)
