@@ -230,6 +230,7 @@ def run_case(case: Case, out_dir: str | Path, device, *, restart: str | Path | N
     bar = _progress(case.time.t_end, sim.t) if progress and root else None
     if bar is not None:
         sim.on_progress = bar.update_to
+
     def partial_series() -> None:
         # a run stopped early still leaves its series so far in series.h5 (rewritten whole by the run that
         # finishes it from the checkpoint): a chained GPU run cut later, or a blow-up, keeps what it sampled
