@@ -96,3 +96,13 @@ def test_all_fluid_cases_validate():
                  "fig07_strong_collapse_wall"):
         case = cases.build(name)
         assert case.validate() == [], name
+
+
+def test_fluid_plots_of_a_run_without_fluid_samples(tmp_path):
+    # A linked run (fig32_35_coupled) that ends before its BEM hand-off has a series (the BEM's) but no fluid
+    # keys: the fluid's plots skipped what it lacks instead of failing with KeyError 'fluid_R_eq' (which stopped
+    # the run after its summary).  Here: a gas-in-liquid r-z case, its plots fed a series holding only t.
+    sim = _sim("rayleigh_collapse_compressible", fluid__axes__0__cells=16, fluid__axes__1__cells=16)
+    files = sim.fluid.plots(tmp_path, {"t": np.array([0.0, 1e-9, 2e-9])})
+    assert not (tmp_path / "fluid_radius.png").exists()
+    assert all(p.exists() for p in files)

@@ -472,14 +472,16 @@ class FluidModule:
             return out
         if self.events is not None:  # Fig. 13, the wall-event maps of both runs, the nuclei snapshots
             out += self.events.plots(out_dir)
-        if self.gas and self.cfg.dim > 1:
+        # (a linked run that ends before its BEM hand-off has no fluid samples: only the plots of what it has)
+        if self.gas and self.cfg.dim > 1 and "fluid_R_eq" in series:
             fig, ax = figure()
             ax.plot(t * 1e6, series["fluid_R_eq"] * 1e6, label="fluid: equivalent radius")
             if "R" in series:
                 ax.plot(t * 1e6, series["R"] * 1e6, "--", label="spherical bubble model")
             ax.set_xlabel("t [us]"), ax.set_ylabel("R [um]"), ax.legend()
             out.append(save_figure(fig, out_dir / "fluid_radius.png"))
-        keys = [k for k in series if k.startswith("fluid_p_probe")] + (["fluid_p_wall_center"] if self.wall else [])
+        keys = [k for k in series if k.startswith("fluid_p_probe")] + (["fluid_p_wall_center"] if self.wall
+                                                                       and "fluid_p_wall_center" in series else [])
         if keys:
             fig, ax = figure()
             for k in keys:
