@@ -298,6 +298,7 @@ class CoatingMPM:
 
     def substep(self, dt: float, pscale: float) -> None:
         """One MPM step of length dt with the pressure table scaled by pscale."""
+        self._vmax_dirty = True  # g2p raises the device's running maximum
         d, ax, un = self.dim, self.axisym, self._unroll
         K.clear_grid(self.gm, self.gv, self.gd, self.gj, d)
         K.p2g(self.x, self.x0, self.v, self.C, self.F, self.tau, self.vol0, self.mass, self.state, self.ptab,
@@ -330,11 +331,14 @@ class CoatingMPM:
                         self.jbar, self.state, self.gj, self.prm, self.ipm, dt, d, un)
 
     def advance(self, t: float, dt: float) -> int:
-        """Sub-cycle from t to t + dt at the MPM's own CFL; returns the sub-step count."""
-        self._vmax_host = float(self.vmax.to_numpy()[0])
-        self.vmax.from_numpy(np.zeros(1, self.np_fp))
-        if not math.isfinite(self._vmax_host):
-            raise self._blowup(t)
+        """Sub-cycle from t to t + dt at the MPM's own CFL; returns the sub-step count.
+
+        The sub-step comes from the largest particle speed of the previous advance's sub-steps, read (one
+        scalar read, the only host sync of an advance) and checked for finiteness at the end of that advance,
+        before the caller hands the surface velocity to the fluid. Only when sub-steps ran outside an advance
+        or a state was loaded since is it read here first."""
+        if self._vmax_dirty:
+            self._take_vmax(t)
         n = max(1, int(math.ceil(dt / self.stable_dt() * (1.0 - 1e-12))))
         h = dt / n
         for i in range(n):
@@ -342,11 +346,18 @@ class CoatingMPM:
             if self.table is not None:
                 self.set_pressure_profile(self.table.r, self.table.profile(t_i))
             self.substep(h, self.pscale if self.fluid_load else self.synthetic_scale(t_i))
-        # checked again here, before the caller hands the surface velocity to the fluid (one scalar read;
-        # vmax keeps accumulating until the next advance reads and resets it, so the sub-step is unchanged)
-        if not math.isfinite(float(self.vmax.to_numpy()[0])):
-            raise self._blowup(t + dt)
+        self._take_vmax(t + dt)
         return n
+
+    def _take_vmax(self, t: float) -> None:
+        """Read the device's running maximum particle speed into the host, stop on a non-finite one (g2p
+        feeds +inf for a NaN speed), and restart the maximum from zero."""
+        v = float(self.vmax.to_numpy()[0])
+        if not math.isfinite(v):
+            raise self._blowup(t)
+        self.vmax.from_numpy(np.zeros(1, self.np_fp))
+        self._vmax_host = v
+        self._vmax_dirty = False
 
     def _blowup(self, t: float) -> BlowUp:
         """BlowUp for a non-finite particle velocity, saying where it is and how squeezed the particles are.
@@ -509,6 +520,7 @@ class CoatingMPM:
             self.fluid_load = bool(int(d["fluid_load"]))
         vm = float(d.get("vmax", 0.0))
         self.vmax.from_numpy(np.array([vm], self.np_fp))
+        self._vmax_dirty = True  # the next advance takes its sub-step from this value
         if "pmap" in d and self.dim == 3:
             self.pmap.from_numpy(np.asarray(d["pmap"]).astype(self.np_fp))
             self._set_map_flag(bool(int(d["map2d"])))
