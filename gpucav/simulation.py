@@ -69,8 +69,8 @@ class Events:
     def resume_after(self, t: float, tol: float) -> list[str]:
         """Point every counter at its first event later than ``t`` + ``tol`` (a restart at time ``t``: every
         event up to it belongs to the run that wrote the checkpoint).  With the checkpoint's own schedule the
-        counters do not move (but for that of a periodic checkpoint, written before its own counter moved on: it
-        is not written again at ``t``); after a change of ``t_end`` (a restart-free field) the events are spaced anew and
+        counters do not move (a periodic checkpoint is written after its own counter moved on; one from before
+        that change, whose counter still points at itself, is not written again at ``t`` either); after a change of ``t_end`` (a restart-free field) the events are spaced anew and
         the ones the new schedule puts before ``t`` are skipped, not fired together at ``t``.  VTK frames and
         checkpoints are files named by their index (a restart into the same folder continues the numbering), so
         their counters only move forward: after a longer ``t_end`` they keep their next index, whose time under
@@ -231,9 +231,11 @@ class Simulation:
                 self.on_vtk(self, ev.next_vtk)
             ev.next_vtk += 1
         while ev.next_checkpoint <= ev.checkpoints and ev.time_of("checkpoint", ev.next_checkpoint) <= self.t + tol:
-            if self.on_checkpoint is not None:
-                self.on_checkpoint(self, ev.next_checkpoint)
+            # the counter moves on before the file is written, so that checkpoint k's own state says that k
+            # exists: a restart from it with another t_end never writes index k again, over its own source
             ev.next_checkpoint += 1
+            if self.on_checkpoint is not None:
+                self.on_checkpoint(self, ev.next_checkpoint - 1)
 
     def _record(self) -> None:
         if self.coating is not None and self.fluid is not None:

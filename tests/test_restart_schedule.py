@@ -56,3 +56,23 @@ def test_restart_with_a_longer_t_end_keeps_the_earlier_vtk_frames(tmp_path):
         assert (out / "vtk" / name).read_bytes() == data, f"{name} of the first segment was overwritten"
     t = [float(x) for x, _ in _frames(out / "fluid.pvd")]
     assert t[:3] == [0.0, 0.005, 0.01] and all(b > a for a, b in zip(t, t[1:])), t
+
+
+def test_restart_from_a_periodic_checkpoint_with_a_longer_t_end_keeps_that_checkpoint(tmp_path):
+    """sod, t_end 0.02 with 3 checkpoints (t = 0.005 / 0.01 / 0.015); restarted in place from ckpt_0002
+    (t = 0.01) with t_end 0.04 (checkpoints at 0.01 / 0.02 / 0.03): the second segment writes ckpt_0003 at
+    t = 0.03 and leaves ckpt_0002 at t = 0.01. Before the counter moved on ahead of the write, ckpt_0002's state
+    pointed at index 2, and the second segment wrote its t = 0.02 state over its own source."""
+    from gpucav.io import h5
+
+    args = ["run", "sod", "--device", "cpu", "--no-progress", "--set", "output.samples=3", "--set",
+            "output.plots=false", "--set", "output.checkpoints=3", "--set", "output.vtk_frames=0"]
+    out = tmp_path / "run"
+    assert main([*args, "--set", "time.t_end=0.02", "--out", str(out)]) == 0
+    ck = out / "checkpoints"
+    t_of = lambda name: float(h5.read_checkpoint(ck / name)[0]["sim/t"])  # noqa: E731
+    assert t_of("ckpt_0002.h5") == pytest.approx(0.01, rel=1e-9)
+    (ck / "ckpt_0003.h5").unlink()  # what a segment stopped at t = 0.01 would not have
+    assert main([*args, "--set", "time.t_end=0.04", "--out", str(out), "--restart", str(ck / "ckpt_0002.h5")]) == 0
+    assert t_of("ckpt_0002.h5") == pytest.approx(0.01, rel=1e-9)
+    assert t_of("ckpt_0003.h5") == pytest.approx(0.03, rel=1e-9)
