@@ -2,7 +2,7 @@
 # One device call's campaign of named steps within a time budget (run ON the GPU machine after
 # `. .gpu/install-on-device`).  Each step logs to $OUT/<name>.log (rc and seconds printed); a step is
 # skipped when less than its own limit + 5 s of BUDGET is left.  Usage:
-#   BUDGET=570 bash tools/gpu_campaign.sh A      (A .. Y: see the case block below)
+#   BUDGET=570 bash tools/gpu_campaign.sh A      (A .. Z: see the case block below)
 set -u
 OUT=${OUT:-/tmp/gpucav-out}; mkdir -p "$OUT"
 export PYTHONUNBUFFERED=1
@@ -271,6 +271,15 @@ XR)  # session 11, when the 30 min cannot hold X and R whole: the gpu tests of s
 X2)  # after X if time is left: the coupled nuclei step at 1e6 (issue 11's target: at most one fluid-only step)
   TAIL=20 step nuclei_kbench_caps 300 python3 tools/nuclei_kernel_bench.py --device cuda --n 256 --count 1000000 --reps 10
   TAIL=20 step nuclei_prof 200 python3 tools/nuclei_overhead_profile.py --device cuda --n 256 --count 1000000
+  TAIL=10 step bench_nuclei 280 $G bench nuclei --device cuda --arg n=256 --arg "nuclei=[10000,100000,1000000,10000000]" --json "$OUT/bench_nuclei.json"
+  ;;
+Z)  # session 13 first (~420-600 s): session 12's changes on CUDA before anything else: the one-GPU sweep test
+    # (failed at 5e-16 on the H200 at 6091624 and the H100 at 962dced), the coating parity + blow-up tests (fig28
+    # float32 pit_radius missed by 1.8 % at 962dced; df825d2: one vmax read an advance), the coupled exchange bench
+    # (issue 16: the exchange's share of a coupled step after 937dc51 / df825d2; last timed at e7500bb), then issue
+    # 11's whole nuclei table (at 962dced only 1e4 and 1e6 fitted)
+  TAIL=16 step gpu_s12 300 $PTALL tests/test_sweep.py tests/test_gpu_parity_coating.py tests/test_coating_blowup.py
+  TAIL=8 step bench_coupled 120 $G bench coupled --device cuda --json "$OUT/bench_coupled.json"
   TAIL=10 step bench_nuclei 280 $G bench nuclei --device cuda --arg n=256 --arg "nuclei=[10000,100000,1000000,10000000]" --json "$OUT/bench_nuclei.json"
   ;;
 Y)  # issue 13 (two calls, ~750-850 s): the 3D jet spun up at 12 cells/D to 60 D/V0 and finished at 24 cells/D to 95
