@@ -235,6 +235,34 @@ W)  # issue 15: one bubble-particle run per call in 3D at 16 cells across the 13
   [[ -n $PC && ! -f /tmp/runs/$P/summary.json ]] && TAIL=40 step "$P" $((WL + 90)) $G run $PC --device cuda --no-progress --set output.vtk_frames=0 --set output.checkpoints=6 --out /tmp/runs/$P --wall-limit "$WL" --param cell=0.8e-6 $PA ${RESTARTP:+--restart "$RESTARTP"}
   [[ -f /tmp/runs/$P/summary.json ]] && TAIL=3 step "${P}_slices" 90 python3 tools/checkpoint_slices.py /tmp/runs/$P /tmp/runs/$P/slices.png --device cuda
   ;;
+WP)  # issue 15, all four bubble-particle runs at once on the one card (each is launch- and host-bound at ~4 ms a
+     # step on 454k-543k cells: at 962dced one took 301-307 s alone on an H100; four processes share the GPU and
+     # the host's cores), each under its own wall limit WL (default: what BUDGET leaves, less 60 s for the
+     # slices); a run stopped at its wall limit (exit 4) continues in a later WP call from its wall_limit.h5
+  WL=${WL:-$(( BUDGET - ($(date +%s) - T0) - 100 ))}
+  pids=()
+  for P in ${WP_RUNS:-fig21 fig23 fig26_s20 fig26_s25}; do
+    case $P in
+      fig21) PC="fig21_particle_d5" PA="" ;;
+      fig23) PC="fig23_particle_d20" PA="" ;;
+      fig26_s20) PC="fig26_standoff" PA="--param standoff=20e-6" ;;
+      fig26_s25) PC="fig26_standoff" PA="--param standoff=25e-6" ;;
+      *) echo "WP: unknown run $P"; continue ;;
+    esac
+    [[ -f /tmp/runs/$P/summary.json ]] && continue
+    RK=/tmp/runs/$P/checkpoints/wall_limit.h5
+    echo "=== $P (background, wall limit $WL s)"
+    ( t0=$(date +%s); timeout $((WL + 60)) $G run $PC --device cuda --no-progress --set output.vtk_frames=0 \
+        --set output.checkpoints=6 --out /tmp/runs/$P --wall-limit "$WL" --param cell=0.8e-6 $PA \
+        $([[ -f $RK ]] && echo --restart $RK) > "$OUT/$P.log" 2>&1; echo "rc=$? $(( $(date +%s) - t0 )) s" >> "$OUT/$P.log" ) &
+    pids+=($!)
+  done
+  (( ${#pids[@]} )) && wait "${pids[@]}"
+  for P in ${WP_RUNS:-fig21 fig23 fig26_s20 fig26_s25}; do
+    [[ -f $OUT/$P.log ]] && { echo "--- $P"; tail -n 3 "$OUT/$P.log"; }
+    [[ -f /tmp/runs/$P/summary.json && ! -f /tmp/runs/$P/slices.png ]] && TAIL=2 step "${P}_slices" 40 python3 tools/checkpoint_slices.py /tmp/runs/$P /tmp/runs/$P/slices.png --device cuda
+  done
+  ;;
 X)  # session 11 first (~300-420 s): session 10's kernels on CUDA before any long run uses them: the block-reduced
     # rate kernels + update_stage's skipped rows (0e06659 / 39ae3e9; tools/step_kernel_bench.py, frozen b61c743 kernels:
     # bitwise or stop and rerun the long runs on a snapshot with 0e06659 reverted), the jet's kernel profile, the
