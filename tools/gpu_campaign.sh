@@ -304,11 +304,16 @@ X2)  # after X if time is left: the coupled nuclei step at 1e6 (issue 11's targe
 Z)  # session 13 first (~420-600 s): session 12's changes on CUDA before anything else: the one-GPU sweep test
     # (failed at 5e-16 on the H200 at 6091624 and the H100 at 962dced), the coating parity + blow-up tests (fig28
     # float32 pit_radius missed by 1.8 % at 962dced; df825d2: one vmax read an advance), the coupled exchange bench
-    # (issue 16: the exchange's share of a coupled step after 937dc51 / df825d2; last timed at e7500bb), then issue
-    # 11's whole nuclei table (at 962dced only 1e4 and 1e6 fitted)
+    # (issue 16: the exchange's share of a coupled step after 937dc51 / df825d2; last timed at e7500bb), then the
+    # nuclei overhead profile at 1e6 (issue 11)
   TAIL=16 step gpu_s12 300 $PTALL tests/test_sweep.py tests/test_gpu_parity_coating.py tests/test_coating_blowup.py
   TAIL=8 step bench_coupled 120 $G bench coupled --device cuda --json "$OUT/bench_coupled.json"
+  # where the 1e6 nuclei's 20.2 ms (962dced) go now: a sync after each launch
+  TAIL=20 step nuclei_prof 200 python3 tools/nuclei_overhead_profile.py --device cuda --n 256 --count 1000000
+  ;;
+Z2)  # after Z: issue 11's whole nuclei table (at 962dced only 1e4 and 1e6 fitted) and the old-vs-new nuclei kernels
   TAIL=10 step bench_nuclei 280 $G bench nuclei --device cuda --arg n=256 --arg "nuclei=[10000,100000,1000000,10000000]" --json "$OUT/bench_nuclei.json"
+  TAIL=20 step nuclei_kbench 300 python3 tools/nuclei_kernel_bench.py --device cuda --n 256 --count 1000000 --reps 10 --sample-regs 0 --step-regs 0
   ;;
 Y)  # issue 13 (two calls, ~750-850 s): the 3D jet spun up at 12 cells/D to 60 D/V0 and finished at 24 cells/D to 95
     # (statistics after 83; tools/jet_spinup.sh, resumable: call Y again on the same warm machine after exit 4), then
