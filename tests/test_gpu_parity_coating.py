@@ -28,6 +28,14 @@ Tolerance table (relative, per summary value; atol as stated):
   than the state, and still catches a wrong term, sign or factor.  The peak's height fraction
   within two particle rows; particle counts exact, sub-step counts within 2 % (the CFL count
   follows the float32 max |v|).
+
+Open (par28 notes): fig28_al7075_plate / float32 fails on an H100 at 962dced, pit_radius 6.008e-5 m
+against the golden's 6.119e-5 (-1.81 %).  pit_radius (where the fibres' plastic shortening falls to
+half the centre's) is not a round-off-level quantity here: the centre fibre's shortening is 113 nm,
+and on the CPU in float32 pit_radius is +0.45..+0.52 % of the golden under every round-off change tried
+(run to run, 1 or 2 threads, fast_math off, the load scaled by 1 +- 1e-7..1e-5), +0.36 % with 2 % more
+sub-steps; the rtol stays.  Until a GPU run of tools/fig28_precision_probe.py says where the CUDA float32
+difference comes from, this failure is a finding, not noise.
 """
 from __future__ import annotations
 
