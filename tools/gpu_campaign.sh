@@ -306,9 +306,19 @@ Z)  # session 13 first (~420-600 s): session 12's changes on CUDA before anythin
     # float32 pit_radius missed by 1.8 % at 962dced; df825d2: one vmax read an advance), the coupled exchange bench
     # (issue 16: the exchange's share of a coupled step after 937dc51 / df825d2; last timed at e7500bb), then the
     # nuclei overhead profile at 1e6 (issue 11)
-  TAIL=16 step gpu_s12 300 $PTALL tests/test_sweep.py tests/test_gpu_parity_coating.py tests/test_coating_blowup.py
+  # the sweep's 5e-16 (sweep16, 632ea7c): numpy's AVX-512 vs AVX2 exp/log in sod's exact cell averages, if this
+  # python imports numpy before tests/conftest.py sets NPY_DISABLE_CPU_FEATURES (then conftest now warns). The
+  # diagnosis holds if gpu_s12 warns "numpy was imported before tests/conftest.py" and the one-GPU check passes;
+  # sweep_avx2 (the variable exported, AVX2 in every process) must pass in any case (/work/notes/sweep16.md)
+  TAIL=12 step npdisp 60 bash -c "python3 -c \"import sys; print('numpy at startup:', 'numpy' in sys.modules)\"; python3 -c \"import importlib.metadata as m; print('pytest11:', sorted(e.value for e in m.entry_points(group='pytest11')))\"; python3 -m pytest -q -p no:cacheprovider tests/test_numpy_dispatch.py 2>&1 | tail -8"
+  TAIL=20 step gpu_s12 300 $PTALL -W always tests/test_sweep.py tests/test_gpu_parity_coating.py tests/test_coating_blowup.py
+  TAIL=6 step sweep_avx2 90 env NPY_DISABLE_CPU_FEATURES="X86_V4 AVX512_ICL AVX512_SPR" $PTALL tests/test_sweep.py -k one_gpu
   TAIL=8 step bench_coupled 120 $G bench coupled --device cuda --json "$OUT/bench_coupled.json"
-  # where the 1e6 nuclei's 20.2 ms (962dced) go now: a sync after each launch
+  ;;
+ZP)  # after Z: where fig28's float32 pit_radius goes on CUDA (par28: -1.81 % vs the golden where CPU float32 round-off
+     # gives +0.45..+0.52 %; tools/fig28_precision_probe.py: nofm = Taichi fast math off, oldg2p = g2p as before
+     # 937dc51; reading guide in /work/notes/par28.md), then where the 1e6 nuclei's 20.2 ms (962dced) go now
+  TAIL=30 step fig28_probe 330 python3 tools/fig28_precision_probe.py cuda:float32 cuda:float32 cuda:float32:nofm cuda:float32:oldg2p cuda:float64 cpu:float32 --json "$OUT/fig28_probe.json"
   TAIL=20 step nuclei_prof 200 python3 tools/nuclei_overhead_profile.py --device cuda --n 256 --count 1000000
   ;;
 Z2)  # after Z: issue 11's whole nuclei table (at 962dced only 1e4 and 1e6 fitted) and the old-vs-new nuclei kernels
