@@ -40,6 +40,15 @@ post13() {  # after R's run: Figs. 11-12 from its checkpoints (no VTK here) and 
   [[ -n $ck && ! -f $R13/kprof13.log ]] && TAIL=30 step kprof13 90 python3 tools/kernel_profile.py fig13_cavitating_jet $ARGS13 --restart "$ck" --steps 10 --warm 3 && cp "$OUT/kprof13.log" $R13/kprof13.log
   return 0
 }
+particle_run() {  # W / WP: a bubble-particle run's name -> its case (PC) and extra parameters (PA)
+  case $1 in
+    fig21) PC="fig21_particle_d5" PA="" ;;
+    fig23) PC="fig23_particle_d20" PA="" ;;
+    fig26_s20) PC="fig26_standoff" PA="--param standoff=20e-6" ;;
+    fig26_s25) PC="fig26_standoff" PA="--param standoff=25e-6" ;;
+    *) echo "unknown particle run $1 (fig21, fig23, fig26_s20, fig26_s25)"; PC=""; return 1 ;;
+  esac
+}
 case ${1:-A} in
 A)
   TAIL=14 step par_coating 200 $PT tests/test_gpu_parity_coating.py
@@ -224,13 +233,7 @@ W)  # issue 15: one bubble-particle run per call in 3D at 16 cells across the 13
     # P=fig23 (d = 20 um), P=fig26_s20 / fig26_s25 (d = 10 um, standoff 20 / 25 um).  WL=450 leaves it one call;
     # if it stops at the wall limit (exit 4), RESTARTP=/tmp/runs/$P/checkpoints/wall_limit.h5 continues it
   P=${P:-fig21}
-  case $P in
-    fig21) PC="fig21_particle_d5" PA="" ;;
-    fig23) PC="fig23_particle_d20" PA="" ;;
-    fig26_s20) PC="fig26_standoff" PA="--param standoff=20e-6" ;;
-    fig26_s25) PC="fig26_standoff" PA="--param standoff=25e-6" ;;
-    *) echo "W: unknown P=$P (fig21, fig23, fig26_s20, fig26_s25)"; PC="" ;;
-  esac
+  particle_run "$P"
   WL=${WL:-450}
   [[ -n $PC && ! -f /tmp/runs/$P/summary.json ]] && TAIL=40 step "$P" $((WL + 90)) $G run $PC --device cuda --no-progress --set output.vtk_frames=0 --set output.checkpoints=6 --out /tmp/runs/$P --wall-limit "$WL" --param cell=0.8e-6 $PA ${RESTARTP:+--restart "$RESTARTP"}
   [[ -f /tmp/runs/$P/summary.json ]] && TAIL=3 step "${P}_slices" 90 python3 tools/checkpoint_slices.py /tmp/runs/$P /tmp/runs/$P/slices.png --device cuda
@@ -242,13 +245,7 @@ WP)  # issue 15, all four bubble-particle runs at once on the one card (each is 
   WL=${WL:-$(( BUDGET - ($(date +%s) - T0) - 100 ))}
   pids=()
   for P in ${WP_RUNS:-fig21 fig23 fig26_s20 fig26_s25}; do
-    case $P in
-      fig21) PC="fig21_particle_d5" PA="" ;;
-      fig23) PC="fig23_particle_d20" PA="" ;;
-      fig26_s20) PC="fig26_standoff" PA="--param standoff=20e-6" ;;
-      fig26_s25) PC="fig26_standoff" PA="--param standoff=25e-6" ;;
-      *) echo "WP: unknown run $P"; continue ;;
-    esac
+    particle_run "$P" || continue
     [[ -f /tmp/runs/$P/summary.json ]] && continue
     RK=/tmp/runs/$P/checkpoints/wall_limit.h5
     echo "=== $P (background, wall limit $WL s)"
