@@ -191,6 +191,10 @@ class CoatingConfig:
     side: Side = Side.ABSORBING
     cfl: float = 0.3  # MPM sub-step: dt = cfl dx / (c_p + |v|_max) [-]
     fbar: bool = True  # smooth J through the grid (F-bar) to avoid volumetric locking
+    # F-bar volume blend theta: the pressure uses ln J_used = (1 - theta) ln J_bar + theta ln J, which gives the
+    # particle's own J a stiffness theta K and damps F-bar's checkerboard null mode (fig32 at 2.5 um cells);
+    # 0 = plain F-bar (default, bitwise the old scheme), 1 = no smoothing; needs fbar = true [-]
+    fbar_blend: float = 0.0
     initial_velocity: tuple[float, float] = (0.0, 0.0)  # (v_x, v_z) of every particle at t = 0 (3D: v_y = 0) [m/s]
     wall_friction: float = 0.0  # Coulomb friction coefficient of the 'contact' wall [-]
     # bottom = 'kelvin': traction -(k u + c v) per unit area on the bottom face, normal (z) values below; the
@@ -218,6 +222,13 @@ class CoatingConfig:
             p.append(f"initial_velocity: v_x must be 0 in the 3d model (x = 0 and y = 0 are symmetry planes),"
                      f" got {v0[0]}")
         p += in_range(self.wall_friction, "wall_friction", 0.0, 10.0)
+        fb = self.fbar_blend
+        if isinstance(fb, bool) or not isinstance(fb, (int, float)) or not (math.isfinite(fb) and 0.0 <= fb <= 1.0):
+            p.append(f"fbar_blend: must be a number in [0, 1] (fraction of the particle's own ln J in the pressure),"
+                     f" got {fb!r}")
+        elif fb > 0 and not self.fbar:
+            p.append(f"fbar_blend: blends F-bar's J_bar with the particle J, so it needs fbar = true, got fbar_blend ="
+                     f" {fb} with fbar = false")
         if self.wall_friction > 0 and self.bottom != Bottom.CONTACT:
             p.append(f"wall_friction: only the 'contact' bottom has friction, got bottom = '{self.bottom.value}'")
         for name, unit in (("support_stiffness", "Pa/m"), ("support_damping", "Pa s/m")):

@@ -210,6 +210,7 @@ class CoatingMPM:
         prm[K.IMP_S] = m.density * m.shear_wave_speed
         prm[K.HP] = self.hp
         prm[K.WALL_MU] = cfg.wall_friction
+        prm[K.FBAR_BLEND] = cfg.fbar_blend if cfg.fbar else 0.0
         self.support = kelvin_support(cfg, m) if cfg.bottom == Bottom.KELVIN else None
         if self.support is not None:
             sup = self.support
@@ -439,6 +440,7 @@ class CoatingMPM:
         """Host copies of the particle fields used for output."""
         d = {k: getattr(self, k).to_numpy().astype(float) for k in ("x", "x0", "v", "ep", "vm", "jbar", "temp", "J")}
         d["state"] = self.state.to_numpy()
+        # jbar is the J the pressure used: J_bar, or with coating.fbar_blend theta J_bar^(1 - theta) J^theta
         d["pressure"] = -self.mat.bulk_modulus * np.log(d["jbar"]) / d["jbar"]
         return d
 
@@ -455,8 +457,9 @@ class CoatingMPM:
         return f * float(self.mass_np[failed].sum()), f * float(self.vol0_np[failed].sum())
 
     def energies(self) -> tuple[float, float]:
-        """Kinetic and Hencky strain energy (elastic part, J_bar volumetric) [J per radian, per m,
-        or of the 3D quarter domain]."""
+        """Kinetic and Hencky strain energy (elastic part, J_bar volumetric; with coating.fbar_blend theta
+        the blend's (1 - theta) K/2 ln^2 J_bar + theta K/2 ln^2 J) [J per radian, per m, or of the 3D
+        quarter domain]."""
         v = self.v.to_numpy().astype(float)
         be = self.be.to_numpy().astype(float)
         jb = self.jbar.to_numpy().astype(float)
@@ -470,7 +473,14 @@ class CoatingMPM:
             e = 0.5 * np.log(np.linalg.eigvalsh(be))
         d = e - e.sum(axis=1, keepdims=True) / 3.0
         g = self.prm_np[K.SHEAR]
-        psi = 0.5 * self.mat.bulk_modulus * np.log(jb) ** 2 + g * np.sum(d * d, axis=1)
+        th = float(self.prm_np[K.FBAR_BLEND])
+        if 0.0 < th < 1.0:  # jbar holds J_used: the blend's energy (1 - theta) U(J_bar) + theta U(J)
+            lj = np.log(self.J.to_numpy().astype(float))
+            lb = (np.log(jb) - th * lj) / (1.0 - th)
+            vol = (1.0 - th) * lb ** 2 + th * lj ** 2
+        else:
+            vol = np.log(jb) ** 2
+        psi = 0.5 * self.mat.bulk_modulus * vol + g * np.sum(d * d, axis=1)
         return float(kin), float(np.sum(self.vol0_np[live] * psi[live]))
 
     def heat(self) -> float:

@@ -29,7 +29,12 @@ Scheme (one MPM sub-step, in the order the driver calls them):
 * Stress: Hencky (log-strain) elasticity, tau = K ln(J_bar) I + dev tau.
   F-bar: J_bar is J smoothed through the grid, J_bar_p = sum_i w_ip
   (sum_q w_iq m_q J_q / sum_q w_iq m_q); the isochoric part comes from the
-  particle's own b_e, so this is F_bar = (J_bar/J)^(1/3) F.  Johnson-Cook: J2
+  particle's own b_e, so this is F_bar = (J_bar/J)^(1/3) F.  F-bar leaves a null mode: a
+  particle J that alternates from particle to particle (a checkerboard) leaves J_bar, so the
+  pressure, unchanged.  The optional blend theta (prm[FBAR_BLEND], coating.fbar_blend) uses
+  ln J_used = (1 - theta) ln J_bar + theta ln J, i.e. the pressure of the energy
+  (1 - theta) U(J_bar) + theta U(J): smooth modes (J = J_bar) see K as before, the
+  checkerboard mode sees theta K; theta = 0 is plain F-bar (the same code path).  Johnson-Cook: J2
   radial return in principal log strains, rate term with the plastic strain
   rate, solved by a bracketed Newton; viscoelastic: one Maxwell branch,
   recursive update exact for a piecewise-linear strain history.
@@ -78,7 +83,8 @@ DX, INV_DX, WIDTH, RHO, BULK, SHEAR, G0, TAU, JC_A, JC_B, JC_N, JC_C, JC_M = ran
 T_REF, T_MELT, REF_RATE, RATE_MIN, SPEC_HEAT, BETA, FAIL_EP, FAIL_STRAIN = range(13, 21)
 TAB_DR, IMP_P, IMP_S, HP, WALL_MU = range(21, 26)
 SUP_KN, SUP_KT, SUP_CN, SUP_CT = range(26, 30)  # Kelvin bottom: spring [Pa/m] and dashpot [Pa s/m], normal / tangential
-N_FLOAT = 30
+FBAR_BLEND = 30  # theta of the F-bar volume blend ln J_used = (1 - theta) ln J_bar + theta ln J (0: plain F-bar)
+N_FLOAT = 31
 # int parameter slots (NZ: nodes along z in 3D; MAP2D: 1 when the 3D top pressure comes from the (x, y) map)
 GOFF, AXISYM, MODEL, FBAR, BOTTOM, SIDE, NX, NY, NTAB, SIDE_NODE, NZ, MAP2D = range(12)
 N_INT = 12
@@ -709,7 +715,8 @@ def _zero_stress(dim: ti.template()):
 @ti.kernel
 def stress_update(x: ND, C: ND, be: ND, J: ND, ep: ND, temp: ND, visc: ND, tau: ND, vm: ND, jbar: ND,
                   state: ND, gj: ND, prm: ND, ipm: ND, dt: float, dim: ti.template(), unroll: ti.template()):
-    """Constitutive update on the trial b_e; writes Kirchhoff tau, von Mises stress and J_bar."""
+    """Constitutive update on the trial b_e; writes Kirchhoff tau, von Mises stress and J_bar (with the
+    blend prm[FBAR_BLEND] = theta > 0: the J the pressure used, J_bar^(1 - theta) J^theta)."""
     inv_dx = prm[INV_DX]
     goff = ipm[GOFF]
     model = ipm[MODEL]
@@ -728,6 +735,9 @@ def stress_update(x: ND, C: ND, be: ND, J: ND, ep: ND, temp: ND, visc: ND, tau: 
                     for off in ti.grouped(ti.ndrange(3, 3, 3)):  # a runtime loop: small body, quick to compile
                         acc += _fbar_node(gj, off, wq, base, dim)
                 jb = acc
+                th = prm[FBAR_BLEND]
+                if th > 0.0:  # give the particle's own J a stiffness theta K (checkerboard mode); 0: plain F-bar
+                    jb = ti.exp((1.0 - th) * ti.log(acc) + th * ti.log(J[p]))
             R, eps = _principal(be[p], dim)
             vol = eps.sum()
             dev = eps - vol / 3.0
