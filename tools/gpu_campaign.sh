@@ -227,6 +227,17 @@ V)  # issues 14 / 16 / 15, one call (BUDGET=590; steps done in an earlier V call
   TAIL=12 step fig32 240 python3 tools/fig32_35_study.py $F32 --device cuda --thickness ${F32T:-100e-6} --param cells=512 --param coating_cell=${F32C:-10e-6} --set output.vtk_frames=0
   [[ -f /tmp/runs/oneill10.log ]] || { TAIL=3 step oneill10 150 python3 -c "import sys; sys.path.insert(0, 'tests'); from test_particles_oneill import sphere_in_shear; print(sphere_in_shear(10, box_radii=20.0, device='cuda:0'))" && cp "$OUT/oneill10.log" /tmp/runs/oneill10.log; }
   ;;
+VB)  # issue 16, session 13: Fig. 34 at the paper's 2.5 um MPM cells with the F-bar volume blend (2828a11,
+     # coating.fbar_blend = 0.05: on the CPU at 128^2 the run that turned NaN at +3.61 us reaches +5.01 us, pit
+     # 67.8 um vs 68.1 without F-bar; /work/notes/fbarstab.md; ~260 s), then the thinner layers at 10 um MPM cells
+     # (50 and 25 um, ~150 s each) beside V's 100 um run; each skipped once its run has a summary
+  FB=/tmp/runs/fig32_35_gpu_blend; F32=/tmp/runs/fig32_35_gpu; mkdir -p $FB $F32
+  for d in $FB $F32; do [[ -f .gpu/fig32_bem/bem/checkpoints/final.h5 && ! -d $d/bem ]] && cp -r .gpu/fig32_bem/bem $d/; done
+  [[ -f $FB/h100um/summary.json ]] || TAIL=12 step fig32_blend 330 python3 tools/fig32_35_study.py $FB --device cuda --thickness 100e-6 --param cells=512 --param coating_cell=2.5e-6 --set output.vtk_frames=0 --set coating.fbar_blend=0.05
+  for h in 50 25; do
+    [[ -f $F32/h${h}um/summary.json ]] || TAIL=12 step fig32_h$h 220 python3 tools/fig32_35_study.py $F32 --device cuda --thickness ${h}e-6 --param cells=512 --param coating_cell=10e-6 --set output.vtk_frames=0
+  done
+  ;;
 W)  # issue 15: one bubble-particle run per call in 3D at 16 cells across the 13 um cube (cell 0.8 um, 454k-543k
     # cells, float64, 12 us: ~76k steps (12 190 at 5 um cells on the CPU, x 5 / 0.8) at ~4.5-5 ms, held by the
     # body's host-side step, 3.4 ms in `gpucav bench particles`: ~350-400 s): P=fig21 (d = 5 um),
@@ -333,6 +344,6 @@ Y)  # issue 13 (two calls, ~750-850 s): the 3D jet spun up at 12 cells/D to 60 D
   ;;
 esac
 # every log and run summary in one file (the device returns at most 8 files)
-(cd /tmp && tar -czf "$OUT/camp_${1:-A}.tgz" $(cd /tmp; ls -d runs/*/summary.json runs/*/headline.json runs/*/case.json runs/fig07_study/*.json runs/fig07_study/wall_load_512.h5 runs/*/*.png runs/fig08_3d/series.h5 runs/fig08_3d_c500/series.h5 runs/fig08_spin12/series.h5 runs/fig08_fine24/series.h5 runs/fig08_free3d/series.h5 runs/fig13_3d/series.h5 runs/fig13_3d/wall_events.h5 runs/fig13_3d24/series.h5 runs/fig13_3d24/wall_events.h5 runs/fig32_35_gpu/*.png runs/fig32_35_gpu/h*/summary.json runs/fig32_35_gpu/h*/*.png runs/fig32_35_gpu/h*/series.h5 runs/*/report.md runs/fig13_3d24/kprof13.log runs/oneill10.log runs/fig2[136]*/series.h5 runs/demo3d/series.h5 2>/dev/null) -C "$OUT" $(cd "$OUT"; ls *.log *.json 2>/dev/null)) 2>/dev/null
+(cd /tmp && tar -czf "$OUT/camp_${1:-A}.tgz" $(cd /tmp; ls -d runs/*/summary.json runs/*/headline.json runs/*/case.json runs/fig07_study/*.json runs/fig07_study/wall_load_512.h5 runs/*/*.png runs/fig08_3d/series.h5 runs/fig08_3d_c500/series.h5 runs/fig08_spin12/series.h5 runs/fig08_fine24/series.h5 runs/fig08_free3d/series.h5 runs/fig13_3d/series.h5 runs/fig13_3d/wall_events.h5 runs/fig13_3d24/series.h5 runs/fig13_3d24/wall_events.h5 runs/fig32_35_gpu*/*.png runs/fig32_35_gpu*/h*/summary.json runs/fig32_35_gpu*/h*/*.png runs/fig32_35_gpu*/h*/series.h5 runs/*/report.md runs/fig13_3d24/kprof13.log runs/oneill10.log runs/fig2[136]*/series.h5 runs/demo3d/series.h5 2>/dev/null) -C "$OUT" $(cd "$OUT"; ls *.log *.json 2>/dev/null)) 2>/dev/null
 echo "campaign ${1:-A} done in $(( $(date +%s) - T0 )) s"
 exit 0
