@@ -25,6 +25,33 @@ log = logging.getLogger(__name__)
 VOLUME_EVERY = 10  # report 'wall_collapse': gas volume recorded every this many fluid steps [-]
 
 
+def _growth_peak(v) -> tuple[int, int] | None:
+    """(index of the gas volume's largest finite sample, index of the last finite sample), or None with no
+    finite sample.  A bubble released at high pressure (Fig. 18) or pulled by a pressure drop first grows: its
+    collapse minimum, and any jet impact, come after that peak; the wall-pressure peaks before it are the
+    release wave, and the volume minimum before it is the initial state."""
+    v = np.asarray(v, dtype=float)
+    live = np.flatnonzero(np.isfinite(v))
+    if live.size == 0:
+        return None
+    return int(live[np.argmax(v[live])]), int(live[-1])
+
+
+def _collapse_minimum(v) -> int | None:
+    """Index of the smallest finite gas volume at or after the volume's peak (for a bubble that first grows:
+    its collapse minimum, not the initial state); None while the bubble still grows at the end (the peak is
+    the last of two or more finite samples) or with no finite sample."""
+    g = _growth_peak(v)
+    if g is None:
+        return None
+    k_peak, k_last = g
+    v = np.asarray(v, dtype=float)
+    if k_peak == k_last and np.count_nonzero(np.isfinite(v)) > 1:
+        return None
+    tail = np.where(np.isfinite(v[k_peak:]), v[k_peak:], np.inf)
+    return k_peak + int(np.argmin(tail))
+
+
 def _volume_varies(v, eps: float) -> bool:
     """Whether a gas-volume history has a minimum worth a time: not when two or more finite samples agree to
     1000 eps of the run's float type (a gas filling a closed domain, as in sod, keeps its volume to
@@ -297,14 +324,25 @@ class FluidModule:
                 # approaching jet's small pressure wiggles; those are not impacts); sampled series:
                 # resolution = sample spacing
                 thr = max(2.0 * abs(p_inf(self.case.driving, 0.0)), 0.25 * float(pw.max()) if pw.size else 0.0)
-                peaks = [i for i in range(1, len(pw) - 1) if pw[i] >= pw[i - 1] and pw[i] > pw[i + 1] and pw[i] > thr]
+                # only after the bubble's volume peak (a growing bubble's release wave is no impact; a bubble
+                # still growing at the end has had none)
+                t_after = -math.inf
+                if self.gas and "fluid_gas_volume" in series:
+                    g = _growth_peak(series["fluid_gas_volume"])
+                    if g is not None:
+                        t_after = float(np.asarray(series["t"])[g[0]])
+                peaks = [i for i in range(1, len(pw) - 1) if pw[i] >= pw[i - 1] and pw[i] > pw[i + 1] and pw[i] > thr
+                         and tt[i] >= t_after]
                 if peaks:
                     out["t_jet_impact"] = (float(tt[peaks[0]]), "s")
                     out["wall_center_peak_count"] = (float(len(peaks)), "1")
         if self.gas and "fluid_gas_volume" in series and _volume_varies(series["fluid_gas_volume"], self._eps):
-            k = int(np.nanargmin(series["fluid_gas_volume"]))
-            out["t_min_volume"] = (float(series["t"][k]), "s")
-            out["R_eq_min"] = (float(series["fluid_R_eq"][k]), "m")
+            # the smallest volume after the volume peak (a bubble that first grows: its collapse, not t = 0);
+            # none while the bubble is still growing at the end (its peak is the last sample)
+            k = _collapse_minimum(series["fluid_gas_volume"])
+            if k is not None:
+                out["t_min_volume"] = (float(series["t"][k]), "s")
+                out["R_eq_min"] = (float(series["fluid_R_eq"][k]), "m")
         if self.gas and self.cfg.dim > 1 and "R" in series and "fluid_R_eq" in series and self.case.bubble is not None:
             out.update(bubble_comparison(series, self.case.bubble.R0))
         out["fluid_p_inf_end"] = (p_inf(self.case.driving, self.state.t), "Pa")
