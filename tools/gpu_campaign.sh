@@ -249,10 +249,11 @@ W)  # issue 15: one bubble-particle run per call in 3D at 16 cells across the 13
   [[ -n $PC && ! -f /tmp/runs/$P/summary.json ]] && TAIL=40 step "$P" $((WL + 90)) $G run $PC --device cuda --no-progress --set output.vtk_frames=0 --set output.checkpoints=6 --out /tmp/runs/$P --wall-limit "$WL" --param cell=0.8e-6 $PA ${RESTARTP:+--restart "$RESTARTP"}
   [[ -f /tmp/runs/$P/summary.json ]] && TAIL=3 step "${P}_slices" 90 python3 tools/checkpoint_slices.py /tmp/runs/$P /tmp/runs/$P/slices.png --device cuda
   ;;
-WP)  # issue 15, all four bubble-particle runs at once on the one card (each is launch- and host-bound at ~4 ms a
-     # step on 454k-543k cells: at 962dced one took 301-307 s alone on an H100; four processes share the GPU and
-     # the host's cores), each under its own wall limit WL (default: what BUDGET leaves, less 60 s for the
-     # slices); a run stopped at its wall limit (exit 4) continues in a later WP call from its wall_limit.h5
+WP)  # issue 15, all four bubble-particle runs at once on the one card (at 962dced, 454k-543k cells, one took
+     # 301-307 s alone on an H100, ~4 ms a step, launch- and host-bound; since 3384716 the 60 um margins make
+     # 1.18-1.35M cells, ~73-76k steps, an estimated 380-530 s alone; four processes share the GPU and the host's
+     # cores), each under its own wall limit WL (default: what BUDGET leaves, less 100 s); a run stopped at its
+     # wall limit (exit 4) continues in a later WP call from its wall_limit.h5
   WL=${WL:-$(( BUDGET - ($(date +%s) - T0) - 100 ))}
   pids=()
   for P in ${WP_RUNS:-fig21 fig23 fig26_s20 fig26_s25}; do
