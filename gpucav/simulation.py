@@ -281,7 +281,7 @@ class Simulation:
         self.events.next_sample, self.events.next_vtk, self.events.next_checkpoint = (
             int(x) for x in state["sim/events"])
         moved = self.events.resume_after(self.t, 1e-12 * max(self.case.time.t_end, 1e-30))
-        if moved:  # a changed t_end (or the counter of the periodic checkpoint this restart comes from)
+        if moved:  # a changed t_end (or a periodic checkpoint written before a23cf97, whose counter pointed at itself)
             log.info("restart at t = %.6e s: %s counters moved to the schedule's first events after it (no burst "
                      "of events at the restart time)", self.t, ", ".join(moved))
         self.series = {k[len("series/"):]: list(np.asarray(v).tolist()) for k, v in state.items()

@@ -252,16 +252,19 @@ W)  # issue 15: one bubble-particle run per call in 3D at 16 cells across the 13
 WP)  # issue 15, all four bubble-particle runs at once on the one card (at 962dced, 454k-543k cells, one took
      # 301-307 s alone on an H100, ~4 ms a step, launch- and host-bound; since 3384716 the 60 um margins make
      # 1.18-1.35M cells, ~73-76k steps, an estimated 380-530 s alone; four processes share the GPU and the host's
-     # cores), each under its own wall limit WL (default: what BUDGET leaves, less 100 s); a run stopped at its
-     # wall limit (exit 4) continues in a later WP call from its wall_limit.h5
-  WL=${WL:-$(( BUDGET - ($(date +%s) - T0) - 100 ))}
+     # cores), each under its own wall limit WL (default: what BUDGET leaves, less 130 s: 90 for the checkpoint
+     # and the run's end after the limit, the rest for the slices); a run stopped at its wall limit (exit 4)
+     # continues in a later WP call from its wall_limit.h5 on the same warm machine only (/tmp/runs goes with it)
+  WL=${WL:-$(( BUDGET - ($(date +%s) - T0) - 130 ))}
+  (( WL > 60 )) || { echo "WP: wall limit $WL s too short (BUDGET $BUDGET)"; WP_RUNS=none; }
   pids=()
   for P in ${WP_RUNS:-fig21 fig23 fig26_s20 fig26_s25}; do
+    [[ $P == none ]] && continue
     particle_run "$P" || continue
     [[ -f /tmp/runs/$P/summary.json ]] && continue
     RK=/tmp/runs/$P/checkpoints/wall_limit.h5
     echo "=== $P (background, wall limit $WL s)"
-    ( t0=$(date +%s); timeout $((WL + 60)) $G run $PC --device cuda --no-progress --set output.vtk_frames=0 \
+    ( t0=$(date +%s); timeout $((WL + 90)) $G run $PC --device cuda --no-progress --set output.vtk_frames=0 \
         --set output.checkpoints=6 --out /tmp/runs/$P --wall-limit "$WL" --param cell=0.8e-6 $PA \
         $([[ -f $RK ]] && echo --restart $RK) > "$OUT/$P.log" 2>&1; echo "rc=$? $(( $(date +%s) - t0 )) s" >> "$OUT/$P.log" ) &
     pids+=($!)
@@ -269,7 +272,7 @@ WP)  # issue 15, all four bubble-particle runs at once on the one card (at 962dc
   (( ${#pids[@]} )) && wait "${pids[@]}"
   for P in ${WP_RUNS:-fig21 fig23 fig26_s20 fig26_s25}; do
     [[ -f $OUT/$P.log ]] && { echo "--- $P"; tail -n 3 "$OUT/$P.log"; }
-    [[ -f /tmp/runs/$P/summary.json && ! -f /tmp/runs/$P/slices.png ]] && TAIL=2 step "${P}_slices" 40 python3 tools/checkpoint_slices.py /tmp/runs/$P /tmp/runs/$P/slices.png --device cuda
+    [[ -f /tmp/runs/$P/summary.json && ! -f /tmp/runs/$P/slices.png ]] && TAIL=2 step "${P}_slices" 60 python3 tools/checkpoint_slices.py /tmp/runs/$P /tmp/runs/$P/slices.png --device cuda
   done
   ;;
 X)  # session 11 first (~300-420 s): session 10's kernels on CUDA before any long run uses them: the block-reduced
