@@ -380,8 +380,9 @@ class FluidModule:
             th, pm, rm = np.asarray(self.wall_max_history, dtype=float).reshape(-1, 3).T
             tv, vv = np.asarray(self.gas_volume_history, dtype=float).reshape(-1, 2).T
             out.update(collapse_peaks(th, pm, rm, tv, vv))
-            if _volume_varies(vv, self._eps):  # the minimum from every 10th step, not from the (sparse) samples
-                k = int(np.argmin(vv))
+            # the minimum from every 10th step, not from the (sparse) samples; after the volume peak, as above
+            k = _collapse_minimum(vv) if _volume_varies(vv, self._eps) else None
+            if k is not None:
                 out["t_min_volume"] = (float(tv[k]), "s")
                 v = float(vv[k])  # as equivalent_radius(): a sphere's radius in r-z / 3D, the area per length in 2D
                 rz3 = self.cfg.geometry.value in ("2d_axisymmetric", "3d")
