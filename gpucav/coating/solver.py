@@ -356,7 +356,7 @@ class CoatingMPM:
         v = float(self.vmax.to_numpy()[0])
         if not math.isfinite(v):
             raise self._blowup(t)
-        self.vmax.from_numpy(np.zeros(1, self.np_fp))
+        self.vmax.fill(0.0)  # on the device: no host-to-device copy in the coupled step
         self._vmax_host = v
         self._vmax_dirty = False
 
