@@ -331,6 +331,9 @@ ZP)  # after Z: where fig28's float32 pit_radius goes on CUDA (par28: -1.81 % vs
      # gives +0.45..+0.52 %; tools/fig28_precision_probe.py: nofm = Taichi fast math off, oldg2p = g2p as before
      # 937dc51; reading guide in /work/notes/par28.md), then where the 1e6 nuclei's 20.2 ms (962dced) go now
   TAIL=30 step fig28_probe 330 python3 tools/fig28_precision_probe.py cuda:float32 cuda:float32 cuda:float32:nofm cuda:float32:oldg2p cuda:float64 cpu:float32 --json "$OUT/fig28_probe.json"
+  # the coating kernels changed since their 6947d83 timing (g2p's finiteness test 937dc51, stress_update's blend
+  # branch 2828a11, off by default): the unified solver against the frozen legacy one at 1e6 particles
+  TAIL=8 step bench_coating 150 $G bench coating --device cuda --arg particles=1000000 --arg legacy=tools/bench_legacy --json "$OUT/bench_coating.json"
   TAIL=20 step nuclei_prof 200 python3 tools/nuclei_overhead_profile.py --device cuda --n 256 --count 1000000
   ;;
 Z2)  # after Z: issue 11's whole nuclei table (at 962dced only 1e4 and 1e6 fitted) and the old-vs-new nuclei kernels
