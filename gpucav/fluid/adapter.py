@@ -25,31 +25,93 @@ log = logging.getLogger(__name__)
 VOLUME_EVERY = 10  # report 'wall_collapse': gas volume recorded every this many fluid steps [-]
 
 
-def _growth_peak(v) -> tuple[int, int] | None:
-    """(index of the gas volume's largest finite sample, index of the last finite sample), or None with no
-    finite sample.  A bubble released at high pressure (Fig. 18) or pulled by a pressure drop first grows: its
-    collapse minimum, and any jet impact, come after that peak; the wall-pressure peaks before it are the
-    release wave, and the volume minimum before it is the initial state."""
+#: a collapse minimum needs a real fall after the volume's peak: at least this fraction of the run's volume range
+#: (peak minus the smallest finite volume).  A bubble collapsing from the start falls by its whole range (always
+#: passes, as before); a bubble that grew and then ends on a plateau, or with one sample a little below its peak,
+#: has given back only round-off or sampling noise of its growth (well under 1 %) and has not collapsed yet [-]
+COLLAPSE_DROP_FRACTION = 0.05
+
+
+def _growth_peak(v) -> int | None:
+    """Index of the gas volume's largest finite sample, or None with no finite sample.  A bubble released at
+    high pressure (Fig. 18) or pulled by a pressure drop first grows: its collapse minimum, and any jet impact,
+    come after that peak; the wall-pressure peaks before it are the release wave, and the volume minimum
+    before it is the initial state.  The peak is the run's largest volume (for a driven bubble of several
+    cycles: the largest cycle's, not necessarily the first; of equal samples, the first)."""
     v = np.asarray(v, dtype=float)
     live = np.flatnonzero(np.isfinite(v))
     if live.size == 0:
         return None
-    return int(live[np.argmax(v[live])]), int(live[-1])
+    return int(live[np.argmax(v[live])])
 
 
-def _collapse_minimum(v) -> int | None:
+def _collapse_minimum(v, drop: float = COLLAPSE_DROP_FRACTION) -> int | None:
     """Index of the smallest finite gas volume at or after the volume's peak (for a bubble that first grows:
-    its collapse minimum, not the initial state); None while the bubble still grows at the end (the peak is
-    the last of two or more finite samples) or with no finite sample."""
-    g = _growth_peak(v)
-    if g is None:
+    its collapse minimum, not the initial state); None with no finite sample, and None while the bubble has
+    not collapsed: after its peak the volume never fell below the peak by ``drop`` of the run's volume range
+    (peak minus the smallest finite volume) -- still growing at the end, on a plateau, or one sample just
+    below the peak.  One finite sample (a fluid phase that starts just before the end) is its own minimum; a
+    volume constant over two or more samples (range 0) gives its peak (the summary asks _volume_varies
+    first).  A run that ends while the bubble still falls reports its last sample: the collapse so far."""
+    k_peak = _growth_peak(v)
+    if k_peak is None:
         return None
-    k_peak, k_last = g
     v = np.asarray(v, dtype=float)
-    if k_peak == k_last and np.count_nonzero(np.isfinite(v)) > 1:
+    finite = np.isfinite(v)
+    tail = np.where(finite[k_peak:], v[k_peak:], np.inf)
+    k = k_peak + int(np.argmin(tail))
+    span = v[k_peak] - float(v[finite].min())
+    if np.count_nonzero(finite) > 1 and v[k_peak] - v[k] < drop * span:
         return None
-    tail = np.where(np.isfinite(v[k_peak:]), v[k_peak:], np.inf)
-    return k_peak + int(np.argmin(tail))
+    return k
+
+
+def _collapse_window(t, v, eps: float) -> float | None:
+    """The time from which the wall-centre pressure belongs to the bubble's collapse: the gas volume's peak
+    (the release wave before it is no collapse load); -inf with no gas volume or one that does not vary beyond
+    round-off (_volume_varies: nothing to split the run at); None while the bubble has not collapsed
+    (_collapse_minimum is None): then the run has no collapse peak and no jet impact."""
+    if v is None or not _volume_varies(v, eps):
+        return -math.inf
+    if _collapse_minimum(v) is None:
+        return None
+    return float(np.asarray(t, dtype=float)[_growth_peak(v)])
+
+
+def wall_center_items(t, pw, v, p_far: float, eps: float) -> dict[str, tuple[float, str]]:
+    """The summary's wall-centre items from the sampled wall-centre pressure ``pw`` (NaN before a BEM hand-off
+    is skipped), the gas volume ``v`` on the same samples (None without gas) and the far-field pressure:
+
+    * ``t_peak_wall_center`` / ``peak_wall_center_pressure``: the largest sample at or after the gas volume's
+      peak (the collapse's wall load; for a bubble that first grows, the release wave's peak before the
+      volume maximum is not it); over the whole run without gas or with a volume constant to round-off;
+    * ``t_jet_impact``: the first local maximum in that window above both 2 |p_far| and a quarter of
+      peak_wall_center_pressure (the wall-face pressure follows the approaching jet's small pressure wiggles;
+      those are not impacts); sampled series: resolution = sample spacing;
+    * ``wall_center_peak_count``: how many such local maxima the window holds (only after the volume peak).
+
+    None of them with two samples or fewer, with no finite pressure in the window, or while the bubble has not
+    collapsed (_collapse_minimum is None: still growing at the end, on a plateau)."""
+    pw, tt = np.asarray(pw, dtype=float), np.asarray(t, dtype=float)
+    if len(pw) <= 2:
+        return {}
+    t_after = _collapse_window(tt, v, eps)
+    if t_after is None:
+        return {}
+    live = np.isfinite(pw)  # NaN before a BEM hand-off
+    pw, tt = pw[live], tt[live]
+    win = np.flatnonzero(tt >= t_after)
+    if win.size == 0:
+        return {}
+    k = int(win[np.argmax(pw[win])])
+    out = {"t_peak_wall_center": (float(tt[k]), "s"), "peak_wall_center_pressure": (float(pw[k]), "Pa")}
+    thr = max(2.0 * abs(p_far), 0.25 * float(pw[k]))
+    peaks = [i for i in range(1, len(pw) - 1) if pw[i] >= pw[i - 1] and pw[i] > pw[i + 1] and pw[i] > thr
+             and tt[i] >= t_after]
+    if peaks:
+        out["t_jet_impact"] = (float(tt[peaks[0]]), "s")
+        out["wall_center_peak_count"] = (float(len(peaks)), "1")
+    return out
 
 
 def _volume_varies(v, eps: float) -> bool:
@@ -301,6 +363,22 @@ class FluidModule:
         return 0.5 * (self.mean_t0 + float(self.case.time.t_end))
 
     def summary(self, series: dict[str, np.ndarray]) -> dict[str, tuple[float, str]]:
+        """The fluid's summary items.  The bubble's collapse keys all refer to the part of the run after the gas
+        volume's peak (a bubble that first grows -- Fig. 18's release, a pressure drop, the particle cases --
+        starts with its initial state and the release wave, which are no collapse):
+
+        * ``t_min_volume`` / ``R_eq_min``: the smallest gas volume at or after the volume's peak (a collapse
+          from the start: the run's minimum); absent while the bubble has not collapsed, i.e. after its peak
+          the volume never fell by COLLAPSE_DROP_FRACTION (5 %) of the run's volume range below the peak (still
+          growing at the end, a plateau, one noisy last sample), or when the volume is constant to round-off;
+          report 'wall_collapse' takes them from its finer volume history (every VOLUME_EVERY fluid steps);
+        * ``t_peak_wall_center`` / ``peak_wall_center_pressure``: the largest sampled wall-centre pressure at or
+          after the volume's peak (over the whole run without gas or with a volume constant to round-off);
+          ``t_jet_impact``: the first wall-centre local maximum there above 2 |p_inf| and a quarter of that
+          peak; ``wall_center_peak_count``: how many such maxima; all four absent while the bubble has not
+          collapsed (wall_center_items); ``peak_wall_pressure`` stays the largest wall pressure of the whole run;
+        * ``t_min_volume_over_bubble_t_min``: the t_min_volume above over the spherical model's first collapse
+          minimum (gpucav.fluid.reports.bubble_comparison; absent without either)."""
         out: dict[str, tuple[float, str]] = {}
         for name, value in self.solver.counter_values().items():
             out[f"fluid_{name}_count"] = (float(value), "1")
@@ -311,40 +389,17 @@ class FluidModule:
         if self.wall is not None:
             peak = self.wall.maps()["peak"]
             out["peak_wall_pressure"] = (float(np.max(peak)), "Pa")
-            if "fluid_p_wall_center" in series and len(series["fluid_p_wall_center"]) > 2:
-                pw, tt = np.asarray(series["fluid_p_wall_center"]), np.asarray(series["t"])
-                live = np.isfinite(pw)  # NaN before a BEM hand-off
-                pw, tt = pw[live], tt[live]
-                k = int(np.argmax(pw)) if pw.size else 0
-                if pw.size:
-                    out["t_peak_wall_center"] = (float(tt[k]), "s")
-                    out["peak_wall_center_pressure"] = (float(pw[k]), "Pa")
-                # jet impact: the first local maximum of the axis wall pressure above both 2 x the
-                # far-field pressure and a quarter of the run's peak (the wall-face pressure follows the
-                # approaching jet's small pressure wiggles; those are not impacts); sampled series:
-                # resolution = sample spacing
-                thr = max(2.0 * abs(p_inf(self.case.driving, 0.0)), 0.25 * float(pw.max()) if pw.size else 0.0)
-                # only after the bubble's volume peak (a growing bubble's release wave is no impact; a bubble
-                # still growing at the end has had none)
-                t_after = -math.inf
-                if self.gas and "fluid_gas_volume" in series:
-                    g = _growth_peak(series["fluid_gas_volume"])
-                    if g is not None:
-                        t_after = float(np.asarray(series["t"])[g[0]])
-                peaks = [i for i in range(1, len(pw) - 1) if pw[i] >= pw[i - 1] and pw[i] > pw[i + 1] and pw[i] > thr
-                         and tt[i] >= t_after]
-                if peaks:
-                    out["t_jet_impact"] = (float(tt[peaks[0]]), "s")
-                    out["wall_center_peak_count"] = (float(len(peaks)), "1")
+            if "fluid_p_wall_center" in series:  # the collapse's wall-centre load (wall_center_items)
+                vol = series["fluid_gas_volume"] if self.gas and "fluid_gas_volume" in series else None
+                out.update(wall_center_items(series["t"], series["fluid_p_wall_center"], vol,
+                                             p_inf(self.case.driving, 0.0), self._eps))
         if self.gas and "fluid_gas_volume" in series and _volume_varies(series["fluid_gas_volume"], self._eps):
             # the smallest volume after the volume peak (a bubble that first grows: its collapse, not t = 0);
-            # none while the bubble is still growing at the end (its peak is the last sample)
+            # none while the bubble has not collapsed (_collapse_minimum: fell < 5 % of its range after the peak)
             k = _collapse_minimum(series["fluid_gas_volume"])
             if k is not None:
                 out["t_min_volume"] = (float(series["t"][k]), "s")
                 out["R_eq_min"] = (float(series["fluid_R_eq"][k]), "m")
-        if self.gas and self.cfg.dim > 1 and "R" in series and "fluid_R_eq" in series and self.case.bubble is not None:
-            out.update(bubble_comparison(series, self.case.bubble.R0))
         out["fluid_p_inf_end"] = (p_inf(self.case.driving, self.state.t), "Pa")
         if self.handoff_report is not None:
             rep = self.handoff_report
@@ -387,6 +442,9 @@ class FluidModule:
                 v = float(vv[k])  # as equivalent_radius(): a sphere's radius in r-z / 3D, the area per length in 2D
                 rz3 = self.cfg.geometry.value in ("2d_axisymmetric", "3d")
                 out["R_eq_min"] = ((3.0 * v / (4.0 * math.pi)) ** (1.0 / 3.0) if rz3 else v, "m")
+        if self.gas and self.cfg.dim > 1 and "R" in series and "fluid_R_eq" in series and self.case.bubble is not None:
+            # last: the t_min_volume reported (report 'wall_collapse' replaces the sampled one with its finer one)
+            out.update(bubble_comparison(series, self.case.bubble.R0, out.get("t_min_volume", (math.nan,))[0]))
         return out
 
     def _cleaning_summary(self) -> dict[str, tuple[float, str]]:

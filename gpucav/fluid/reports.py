@@ -82,21 +82,27 @@ def _grid_convergence(module, sol, x0: float, l1_fine: float) -> dict[str, tuple
             "convergence_cells_coarsest": (float(cells[2]), "1")}
 
 
-def bubble_comparison(series: dict[str, np.ndarray], R0: float) -> dict[str, tuple[float, str]]:
+def bubble_comparison(series: dict[str, np.ndarray], R0: float, t_min_volume: float) -> dict[str, tuple[float, str]]:
     """The fluid's equivalent radius against the spherical-bubble model's R(t) (both in the sampled series).
 
-    Window: samples up to the model's first minimum with R >= 0.5 R0 (the part of the collapse a grid
-    resolves with a few cells per radius).  Reported: the largest |R_eq / R - 1| in the window, the same
-    with R_eq normalised by its initial value (removes the volume error of the initial cut cells), the
-    smallest R / R0 the window reached, and, if the model's minimum lies inside the run, the ratio of
-    the fluid's minimum-volume time to the model's."""
+    The model's first collapse minimum: its first local minimum after its radius has started to fall (a
+    bubble that first grows -- Fig. 18's release -- rises before it falls; its t = 0 is no minimum).
+    Window: samples up to that minimum (or the end, when the run holds none) with R >= 0.5 R0 (the part of
+    the motion a grid resolves with a few cells per radius).  Reported: the largest |R_eq / R - 1| in the
+    window, the same with R_eq normalised by its initial value (removes the volume error of the initial cut
+    cells), the smallest R / R0 the window reached, and, if the model's minimum lies inside the run and the
+    fluid has a collapse minimum, ``t_min_volume_over_bubble_t_min``: the fluid summary's ``t_min_volume``
+    (the smallest gas volume after the volume's peak, gpucav.fluid.adapter._collapse_minimum; NaN when it has
+    none, e.g. still growing) over the model's minimum time."""
     t, rq, r = (np.asarray(series[k], dtype=float) for k in ("t", "fluid_R_eq", "R"))
     ok = np.isfinite(t) & np.isfinite(rq) & np.isfinite(r)
     t, rq, r = t[ok], rq[ok], r[ok]
     if len(t) < 3:
         return {}
-    falling = np.nonzero(np.diff(r) > 0)[0]
-    k_min = int(falling[0]) if falling.size else len(r) - 1  # first local minimum of the model (or the end)
+    d = np.diff(r)
+    fallen = np.cumsum(d < 0) > 0  # fallen[j]: the model's radius fell somewhere in steps 0..j
+    rising = np.flatnonzero((d > 0) & np.concatenate(([False], fallen[:-1])))
+    k_min = int(rising[0]) if rising.size else len(r) - 1  # first collapse minimum of the model (or the end)
     sel = np.zeros(len(r), bool)
     sel[: k_min + 1] = True
     sel &= r >= 0.5 * R0
@@ -104,6 +110,6 @@ def bubble_comparison(series: dict[str, np.ndarray], R0: float) -> dict[str, tup
            "R_eq_vs_bubble_max_rel_error_normalized":
                (float(np.max(np.abs((rq[sel] / rq[0]) / (r[sel] / R0) - 1.0))), "1"),
            "R_eq_vs_bubble_window_R_min_over_R0": (float(r[sel].min() / R0), "1")}
-    if falling.size:
-        out["t_min_volume_over_bubble_t_min"] = (float(t[int(np.argmin(rq))] / t[k_min]), "1")
+    if rising.size and np.isfinite(t_min_volume):
+        out["t_min_volume_over_bubble_t_min"] = (float(t_min_volume / t[k_min]), "1")
     return out
