@@ -2,9 +2,10 @@
 
 Written for the GPU parity failure of 962dced (H100, 2026-12-25): tests/test_gpu_parity_coating.py's
 fig28_al7075_plate / float32 gave pit_radius 6.008e-5 m against the golden's 6.119e-5 (-1.81 %, rtol 1e-2),
-every other key inside its tolerance, float64 on CUDA inside 1e-8.  On the CPU (par28 notes) float32 gives
-+0.47 % whatever the round-off: run to run, 1 or 2 threads, Taichi fast_math off, the table's pressure scaled by
-1 +- 1e-7 .. 1e-5, 2 % more sub-steps: pit_radius stays within +0.39 .. +0.48 % of the golden.
+every other key inside its tolerance, float64 on CUDA inside 1e-8.  On the CPU (par28 notes, 962dced) float32
+gives pit_radius +0.45 .. +0.52 % of the golden under every round-off change tried (run to run, 1 or 2 threads,
+Taichi fast_math off, the table's pressure scaled by 1 +- 1e-7 .. 1e-5), +0.36 % with 2 % more sub-steps
+(stable_dt x 0.98: 422 instead of 413).
 
 Each variant runs in a fresh process (ti.init once) and prints one row: pit_radius and plastic_shortening
 against the golden, max_plastic_strain, sub-steps, and the plastic shortening of the first fibres (columns
@@ -12,6 +13,10 @@ of particles at r = 6.25, 18.75, ... um; pit_radius is where it falls to half th
 and 5) relative to the CPU float64 run made first as the reference.  Variants: DEVICE:PRECISION[:nofm][:oldg2p]
 (nofm: Taichi fast_math=False; oldg2p: g2p feeds vmax |v| itself, as before 937dc51, instead of
 _finite_or_inf(|v|): the kernel of 34d555e, bitwise equal to today's on the CPU in float32, 1 thread).
+Each row is printed, and ``--json`` rewritten (atomically) with every row so far, as soon as its variant
+returns, so a run cut short by a timeout keeps the variants that finished; a variant whose child fails is
+printed as failed and recorded with its return code.  Exit status 1 when the cpu:float64 reference failed
+(the rows have no fibre comparison), else 0.
 
     python tools/fig28_precision_probe.py cuda:float32 cuda:float32:nofm cuda:float32:oldg2p cuda:float64 cpu:float32
 """
@@ -22,6 +27,8 @@ import json
 import subprocess
 import sys
 from pathlib import Path
+
+from gpucav.io import atomic  # numpy only: no Taichi / Warp before a child's ti.init
 
 ROOT = Path(__file__).resolve().parents[1]
 GOLDEN = ROOT / "tests" / "golden" / "fig28_al7075_plate.json"
@@ -62,41 +69,49 @@ def run_one(variant: str) -> dict:
     return {"variant": variant, "summary": s, "r0": r0[:NFIB].tolist(), "short": short[:NFIB].tolist()}
 
 
-def main() -> int:
+def _row_text(row: dict, gold: dict, ref: list | None) -> str:
+    """One variant's line: pit_radius, plastic_shortening, max_plastic_strain against the golden, sub-steps,
+    and the first fibres' plastic shortening against the cpu:float64 reference (n/a without it)."""
+    s = row["summary"]
+    fib = (" ".join(f"{(b / a_ - 1) * 100:+.2f}" for a_, b in zip(ref, row["short"])) if ref is not None
+           else "n/a (no cpu:float64 reference)")
+    rel = {k: (s[k] / gold[k] - 1) * 100 for k in ("pit_radius", "plastic_shortening", "max_plastic_strain")}
+    return (f"{row['variant']:20s} pit_radius {s['pit_radius']:.6e} ({rel['pit_radius']:+.2f} %)"
+            f"  plastic_shortening {rel['plastic_shortening']:+.2f} %"
+            f"  max_plastic_strain {rel['max_plastic_strain']:+.2f} %"
+            f"  substeps {s['mpm_substeps']:.0f}  fibres vs cpu:float64 [%] {fib}")
+
+
+def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("variants", nargs="*", default=["cuda:float32", "cuda:float32:nofm", "cuda:float32:oldg2p",
                                                      "cuda:float64", "cpu:float32"])
-    ap.add_argument("--json", help="also write the rows to this file")
+    ap.add_argument("--json", help="also write the rows to this file (rewritten after every variant)")
     ap.add_argument("--child", help=argparse.SUPPRESS)
-    a = ap.parse_args()
+    a = ap.parse_args(argv)
     if a.child:
         print("ROW " + json.dumps(run_one(a.child)), flush=True)
         return 0
     gold = {k: v["value"] for k, v in json.loads(GOLDEN.read_text())["summary"].items()}
-    rows = []
-    for v in ["cpu:float64", *a.variants]:
+    print(f"golden pit_radius {gold['pit_radius']:.6e} m, plastic_shortening {gold['plastic_shortening']:.6e} m",
+          flush=True)
+    rows, ref = [], None
+    for k, v in enumerate(["cpu:float64", *a.variants]):
         p = subprocess.run([sys.executable, __file__, "--child", v], capture_output=True, text=True)
         line = [x for x in p.stdout.splitlines() if x.startswith("ROW ")]
         if p.returncode or not line:
-            print(f"{v}: failed (rc {p.returncode})\n{p.stderr[-2000:]}")
-            continue
-        rows.append(json.loads(line[-1][4:]))
-    if not rows or rows[0]["variant"] != "cpu:float64":
-        return 1
-    ref = rows[0]["short"]
-    print(f"golden pit_radius {gold['pit_radius']:.6e} m, plastic_shortening {gold['plastic_shortening']:.6e} m; "
-          f"fibre r0 [um] {' '.join(f'{r * 1e6:.2f}' for r in rows[0]['r0'])}")
-    for row in rows:
-        s = row["summary"]
-        fib = " ".join(f"{(b / a_ - 1) * 100:+.2f}" for a_, b in zip(ref, row["short"]))
-        rel = {k: (s[k] / gold[k] - 1) * 100 for k in ("pit_radius", "plastic_shortening", "max_plastic_strain")}
-        print(f"{row['variant']:20s} pit_radius {s['pit_radius']:.6e} ({rel['pit_radius']:+.2f} %)"
-              f"  plastic_shortening {rel['plastic_shortening']:+.2f} %"
-              f"  max_plastic_strain {rel['max_plastic_strain']:+.2f} %"
-              f"  substeps {s['mpm_substeps']:.0f}  fibres vs cpu:float64 [%] {fib}")
-    if a.json:
-        Path(a.json).write_text(json.dumps(rows, indent=1))
-    return 0
+            print(f"{v}: failed (rc {p.returncode})\n{p.stderr[-2000:]}", flush=True)
+            rows.append({"variant": v, "failed": True, "rc": p.returncode})
+        else:
+            row = json.loads(line[-1][4:])
+            rows.append(row)
+            if k == 0:  # the reference run
+                ref = row["short"]
+                print(f"fibre r0 [um] {' '.join(f'{r * 1e6:.2f}' for r in row['r0'])}", flush=True)
+            print(_row_text(row, gold, ref), flush=True)
+        if a.json:
+            atomic.write_json(a.json, rows)
+    return 0 if ref is not None else 1
 
 
 if __name__ == "__main__":
