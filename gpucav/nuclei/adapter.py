@@ -443,7 +443,7 @@ class NucleiModule:
         fld = np.asarray(d["field"])
         if fld.shape[0] < s.field.shape[0]:  # a checkpoint from before the radius-density row: zeros until the next deposit
             fld = np.concatenate([fld, np.zeros((s.field.shape[0] - fld.shape[0],) + fld.shape[1:])])
-        s.field.assign(fld)
+        s.assign_field(fld)
         s.p_new.assign(np.asarray(d["p_new"]))
         if "omega" in d:
             s.omega.assign(np.asarray(d["omega"]))

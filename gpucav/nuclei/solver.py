@@ -23,7 +23,7 @@ import numpy as np
 import warp as wp
 
 from ..kernels.nuclei import NFIELD, kernels_for
-from ..kernels.nuclei.projection import SCAP, deposit_rows_alloc
+from ..kernels.nuclei.projection import SCAP, deposit_rows_alloc, rates_launch
 from .options import NucleiConfig, StepLimit
 
 SIDE_CODES = {"wall": 1, "no_slip_wall": 1, "nozzle": 1, "symmetry": 2}  # nozzle: the plate (and orifice) reflect
@@ -90,6 +90,12 @@ class NucleiSolver:
         self.field = wp.zeros((NFIELD, nz, ny, nx), dtype=f64, device=dev)
         self.maxima = z(wp.int32, 1)
         self._near = self._lb = None  # deposit's grid masks (cells near a nucleus) and row bounds (first call)
+        # the field is the last deposit's (NucleiSolver.deposit), so outside _near[0] it is +0 in every row: source
+        # and max_dt then read the field (and q, w) only near the nuclei (add_mixture_sources_near,
+        # field_step_rates_near; bitwise the full kernels).  False until a deposit, after a field is loaded
+        # (assign_field), and in the subclasses whose deposit makes no mask (r-z, MPI blocks)
+        self._field_clean = False
+        self.near_kernels = True  # False: always the full-grid source / step-rate kernels (A/B tests and timings)
         self.gather_rows, self._gather_width = None, 0  # the deposit's per-nucleus rows in gather order
         self._diffs = None  # the sample's per-cell differences (cell_differences)
         self.rate = z(f64, 1)
@@ -269,6 +275,18 @@ class NucleiSolver:
         rows = self.fill_gather_rows(reach)
         wp.launch(k.deposit_gather_near, dim=dim, device=self.device,
                   inputs=[na, lb, rows, self._dx, self._n, reach], outputs=[self.field])
+        self._field_clean = True  # na is this field's mask: +0 in every row outside it
+
+    def assign_field(self, fld) -> None:
+        """field <- fld (a checkpoint's): no deposit's mask goes with it, so the full-grid kernels run until the
+        next deposit."""
+        self.field.assign(fld)
+        self._field_clean = False
+
+    def _near_mask(self):
+        """The last deposit's mask of cells near a nucleus, outside which the field is +0 in every row, or None when
+        the field is not that deposit's (or near_kernels is off)."""
+        return self._near[0] if self.near_kernels and self._field_clean else None
 
     def fill_gather_rows(self, reach: int):
         """The gather's per-nucleus rows (projection.DepositRows) in sorted order (after the deposit's sort):
@@ -286,8 +304,13 @@ class NucleiSolver:
         """gpucav.contracts.SourceHook: the deposited field as sources of the fluid's stage."""
         nx, ny, nz = self.grid.cells
         tau = max(float(t) - self.t_field, 0.0)  # the stage's time since the deposit (extrapolates the rate)
-        wp.launch(self.k.add_mixture_sources, dim=(nz, ny, nx), device=self.device,
-                  inputs=[q, w, self.field, view.nmat, self._h, float(self.cfg.alpha_max), tau], outputs=[rhs])
+        args = [q, w, self.field, view.nmat, self._h, float(self.cfg.alpha_max), tau]
+        near = self._near_mask()
+        if near is None:
+            wp.launch(self.k.add_mixture_sources, dim=(nz, ny, nx), device=self.device, inputs=args, outputs=[rhs])
+        else:  # the same rhs bit for bit, without reading q, w and the field where it is +0 (the kernel's docstring)
+            wp.launch(self.k.add_mixture_sources_near, dim=(nz, ny, nx), device=self.device, inputs=[near] + args,
+                      outputs=[rhs])
 
     def max_dt(self) -> float:
         """The flow step the two-way coupling allows (``limits`` keeps its two parts).  The bubbles respond to the
@@ -319,8 +342,14 @@ class NucleiSolver:
         else:
             self.grid_rates.zero_()
             f = self.field
-            wp.launch(self.k.field_step_rates, dim=tuple(f.shape[1:]), device=self.device,
-                      inputs=[f, float(c.alpha_max)], outputs=[self.grid_rates])
+            near = self._near_mask()
+            if near is None:
+                wp.launch(self.k.field_step_rates, dim=tuple(f.shape[1:]), device=self.device,
+                          inputs=[f, float(c.alpha_max)], outputs=[self.grid_rates])
+            else:  # the same maxima, from the mask's cells and one atomic max a block (the kernel's docstring)
+                dims, bd, ext = rates_launch(tuple(f.shape[1:]), self.device)
+                wp.launch(self.k.field_step_rates_near, dim=dims, block_dim=bd, device=self.device,
+                          inputs=[f, near, float(c.alpha_max), *ext], outputs=[self.grid_rates])
             a1, a2, kr = (self._global_max(float(v)) for v in self.grid_rates.numpy())
             om = self.liquid.c * math.sqrt(kr)
             # |alpha'| dt + |alpha''| dt^2 / 2 = C, the positive root (written without cancellation)

@@ -18,6 +18,21 @@ FASTX = 6
 XWeights = wp.types.vector(length=2 * FASTX + 1, dtype=f64)
 
 
+#: threads per block of field_step_rates_near (block-reduced maxima; Warp's default block_dim: no extra build)
+RATES_BLOCK = 256
+
+
+def rates_launch(shape, device) -> tuple[tuple[int, int], int | None, list[int]]:
+    """(launch dim, block_dim, [nx, ny, ncell]) of field_step_rates_near over a field of cells ``shape`` (nz, ny,
+    nx): blocks of RATES_BLOCK threads on CUDA; on the CPU, where Warp's tiles are one thread wide, blocks of one
+    and block_dim None (the module's default), as the fluid's diagnostics.reduce_launch."""
+    nz, ny, nx = shape
+    ncell = nz * ny * nx
+    if wp.get_device(device).is_cuda:
+        return ((ncell + RATES_BLOCK - 1) // RATES_BLOCK, RATES_BLOCK), RATES_BLOCK, [nx, ny, ncell]
+    return (ncell, 1), None, [nx, ny, ncell]
+
+
 #: DepositRows.rec's rows before the kernel tables: Z_0 Z_1 Z_2, V, dV/dt, d^2V/dt^2, force (3), deposited radius
 REC_HEAD = 8
 
@@ -106,6 +121,38 @@ def build(real, ns, max_registers=None) -> None:
         wp.atomic_max(out, 1, wp.abs(field[5, k, j, i]))
         al = wp.min(wp.max(field[0, k, j, i], f64(0.0)), alpha_max)
         wp.atomic_max(out, 2, f64(4.0) * f64(3.141592653589793) * field[6, k, j, i] / (f64(1.0) - al))
+
+    @wp.kernel(module=M, enable_backward=False)
+    def field_step_rates_near(field: wp.array4d(dtype=f64), near: wp.array3d(dtype=wp.uint8), alpha_max: f64,
+                              nx: int, ny: int, ncell: int, out: wp.array(dtype=f64)):
+        """field_step_rates' three maxima, bitwise, over the cells of ``near`` only and with one atomic_max per block
+        and quantity instead of three per cell (rates_launch: launch dim (blocks, B), block_dim B; thread (b, l)
+        takes flat cell b B + l, i fastest; cells past ``ncell`` give 0).  Exact: ``near`` is the last deposit's mask, outside which
+        that deposit wrote +0 to every row, so those cells' three values are +0, which changes no maximum preset to
+        0; a maximum does not depend on the order, and Warp's float max and tile_max both skip NaN as atomic_max
+        does (NucleiSolver.max_dt uses it while the field is the last deposit's: NucleiSolver._field_clean)."""
+        b, lane = wp.tid()
+        c = b * wp.block_dim() + lane
+        r0 = f64(0.0)
+        r1 = f64(0.0)
+        r2 = f64(0.0)
+        if c < ncell:
+            row = c / nx
+            i = c - row * nx
+            j = row % ny
+            k = row / ny
+            if near[k, j, i] != wp.uint8(0):
+                r0 = wp.abs(field[1, k, j, i])
+                r1 = wp.abs(field[5, k, j, i])
+                al = wp.min(wp.max(field[0, k, j, i], f64(0.0)), alpha_max)
+                r2 = f64(4.0) * f64(3.141592653589793) * field[6, k, j, i] / (f64(1.0) - al)
+        t0 = wp.tile_max(wp.tile(r0))
+        t1 = wp.tile_max(wp.tile(r1))
+        t2 = wp.tile_max(wp.tile(r2))
+        if lane == 0:
+            wp.atomic_max(out, 0, t0[0])
+            wp.atomic_max(out, 1, t1[0])
+            wp.atomic_max(out, 2, t2[0])
 
     @wp.kernel(module=M, enable_backward=False)
     def prepare_nuclei(pos: wp.array(dtype=wp.vec3d), R: wp.array(dtype=f64), Rd: wp.array(dtype=f64),
@@ -509,17 +556,12 @@ def build(real, ns, max_registers=None) -> None:
             return
         gather_cell_rows(k, j, i, lb, rows, dx, n, reach, field)
 
-    @wp.kernel(module=M, enable_backward=False)
-    def add_mixture_sources(q: wp.array4d(dtype=real), w: wp.array4d(dtype=real), field: wp.array4d(dtype=f64),
-                            nmat: int, h: wp.vec3i, alpha_max: f64, tau: f64, rhs: wp.array4d(dtype=real)):
-        """Two-way sources (source form of the volume-averaged liquid equations): theta = (d alpha/dt) / (1 - alpha)
-        compresses every liquid material (partial densities, energies with their p dV work, momentum, total
-        energy); the force density F the bubbles put on the liquid enters the momentum and its power F.u the
-        total energy.  Volume fractions of the fluid's materials are left alone.  The rate is the deposited one
-        extrapolated to the stage, d alpha/dt + tau d^2 alpha/dt^2, tau = stage time - deposit time: the flow step
-        sees the bubbles' volume rate of its own time, not that of its start (the hold lags it by dt / 2, which
-        fed energy into the bubbles' oscillation: a bubbly layer's attenuation came out ~40 1/m low at 2.5 f0)."""
-        k, j, i = wp.tid()
+    @wp.func(module=M)
+    def mixture_sources_cell(q: wp.array4d(dtype=real), w: wp.array4d(dtype=real), field: wp.array4d(dtype=f64),
+                             nmat: int, h: wp.vec3i, alpha_max: f64, tau: f64, rhs: wp.array4d(dtype=real), k: int,
+                             j: int, i: int):
+        """add_mixture_sources' terms of interior cell (k, j, i) (add_mixture_sources and add_mixture_sources_near:
+        one expression for both)."""
         kp = k + h[2]
         jp = j + h[1]
         ip_ = i + h[0]
@@ -538,6 +580,55 @@ def build(real, ns, max_registers=None) -> None:
             pw += fd * f64(w[2 * nmat + d, kp, jp, ip_])
         rhs[3 * nmat + 3, kp, jp, ip_] = rhs[3 * nmat + 3, kp, jp, ip_] + real(
             th * (f64(q[3 * nmat + 3, kp, jp, ip_]) + p) + pw)
+
+    @wp.kernel(module=M, enable_backward=False)
+    def add_mixture_sources(q: wp.array4d(dtype=real), w: wp.array4d(dtype=real), field: wp.array4d(dtype=f64),
+                            nmat: int, h: wp.vec3i, alpha_max: f64, tau: f64, rhs: wp.array4d(dtype=real)):
+        """Two-way sources (source form of the volume-averaged liquid equations): theta = (d alpha/dt) / (1 - alpha)
+        compresses every liquid material (partial densities, energies with their p dV work, momentum, total
+        energy); the force density F the bubbles put on the liquid enters the momentum and its power F.u the
+        total energy.  Volume fractions of the fluid's materials are left alone.  The rate is the deposited one
+        extrapolated to the stage, d alpha/dt + tau d^2 alpha/dt^2, tau = stage time - deposit time: the flow step
+        sees the bubbles' volume rate of its own time, not that of its start (the hold lags it by dt / 2, which
+        fed energy into the bubbles' oscillation: a bubbly layer's attenuation came out ~40 1/m low at 2.5 f0)."""
+        k, j, i = wp.tid()
+        mixture_sources_cell(q, w, field, nmat, h, alpha_max, tau, rhs, k, j, i)
+
+    @wp.func(module=M)
+    def negative_zero(x: real):
+        """x is -0.0 (x == 0 and 1 / x = -inf)."""
+        r = int(0)
+        if x == real(0.0):
+            if real(1.0) / x < real(0.0):
+                r = 1
+        return r
+
+    @wp.kernel(module=M, enable_backward=False)
+    def add_mixture_sources_near(near: wp.array3d(dtype=wp.uint8), q: wp.array4d(dtype=real),
+                                 w: wp.array4d(dtype=real), field: wp.array4d(dtype=f64), nmat: int, h: wp.vec3i,
+                                 alpha_max: f64, tau: f64, rhs: wp.array4d(dtype=real)):
+        """add_mixture_sources, bitwise for a finite fluid state, reading the field, q and w only in the cells of
+        ``near`` (the last deposit's mask: outside it that deposit wrote +0 to every field row; NucleiSolver.source
+        launches this while the field is that deposit's, NucleiSolver._field_clean) and in cells where a row it adds
+        to holds -0.  Why it is exact: with the field +0 (and tau >= 0) theta = (+0 + tau (+0)) / (1 - 0) = +0, so
+        for finite q and w the partial density and energy terms are +-0, and the momentum and total energy terms
+        (+-0) + (+0) = +0 (their force and power parts are +0); x + (+-0) = x for every x but -0, and -0 + (+0) =
+        +0.  So such a cell keeps its rhs unless a row holds -0, and there the full terms run.  (Only a non-finite q
+        or w in such a cell, a fluid already broken there, makes a difference: the full terms add 0 x inf = NaN to
+        rhs, this leaves rhs alone.)  Saves the field's 48 bytes, q's and w's
+        reads and the rhs write in the cells away from the nuclei (at 1e6 nuclei on the bench's 256^3 grid ~86 %
+        of the cells)."""
+        k, j, i = wp.tid()
+        if near[k, j, i] == wp.uint8(0):
+            kp = nonneg(k + h[2])
+            jp = nonneg(j + h[1])
+            ip_ = nonneg(i + h[0])
+            neg = int(0)
+            for v in range(nmat, 3 * nmat + 4):
+                neg += negative_zero(rhs[v, kp, jp, ip_])
+            if neg == 0:
+                return
+        mixture_sources_cell(q, w, field, nmat, h, alpha_max, tau, rhs, k, j, i)
 
     for name, obj in list(locals().items()):
         if name not in ("real", "ns", "M", "max_registers", "options"):
