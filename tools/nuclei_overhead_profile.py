@@ -7,6 +7,10 @@ assigns.  Each launch is followed by wp.synchronize, so the launch times are ker
 launch latency each); the phase times are what the phase costs with those syncs.
 
     python tools/nuclei_overhead_profile.py --n 96 --count 1000 --steps 3 [--device cuda] [--json out.json]
+        [--full-kernels]   (source and max_dt on every cell: NucleiSolver.near_kernels off, the A/B baseline)
+        [--ab 20]          (then, on the last state, the source hook and max_dt with the full-grid and the near
+                            kernels, interleaved 20 times each, timed with a synchronize around each call, and
+                            whether the two give the same rhs / maxima bit for bit: "ab" in the output)
 """
 from __future__ import annotations
 
@@ -104,6 +108,36 @@ class Meter:
         wp.utils.radix_sort_pairs = sort
 
 
+def ab_kernels(fl, nu, t: float, reps: int) -> dict:
+    """The source hook (one stage's call, on a copy of the fluid's rhs) and max_dt with NucleiSolver.near_kernels
+    off and on, interleaved: mean ms per call and whether both give the same bytes."""
+    s, v = nu.solver, nu.view
+    q, base = fl.state.q, wp.clone(fl.solver.rhs)
+    rhs = {on: wp.empty_like(base) for on in (False, True)}
+    rates = {}
+    ms = collections.Counter()
+    was = s.near_kernels
+    for _ in range(reps):
+        for on in (False, True):
+            s.near_kernels = on
+            wp.copy(rhs[on], base)
+            wp.synchronize()
+            t0 = time.perf_counter()
+            s.source(v, q, v.w, t, rhs[on])
+            wp.synchronize()
+            t1 = time.perf_counter()
+            s.max_dt()  # (includes the read of its three maxima, in both)
+            t2 = time.perf_counter()
+            ms[f"source_{'near' if on else 'full'}"] += 1e3 * (t1 - t0) / reps
+            ms[f"max_dt_{'near' if on else 'full'}"] += 1e3 * (t2 - t1) / reps
+            rates[on] = s.grid_rates.numpy().copy()
+    s.near_kernels = was
+    mask = s._near[0].numpy() if s._near is not None else np.zeros(1)
+    return {"ms": dict(ms), "source_bitwise": rhs[False].numpy().tobytes() == rhs[True].numpy().tobytes(),
+            "rates_bitwise": rates[False].tobytes() == rates[True].tobytes(),
+            "near_cell_fraction": float(mask.mean()), "field_clean": bool(s._field_clean)}
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser()
     ap.add_argument("--n", type=int, default=96)
@@ -112,6 +146,9 @@ def main(argv=None):
     ap.add_argument("--lead", type=int, default=2)
     ap.add_argument("--device", default="cpu", help="cpu or cuda (each launch is timed with a synchronize after it)")
     ap.add_argument("--json", default="")
+    ap.add_argument("--ab", type=int, default=0, help="repetitions of the full vs near source / max_dt A/B")
+    ap.add_argument("--full-kernels", action="store_true",
+                    help="NucleiSolver.near_kernels = False: the full-grid source and step-rate kernels")
     a = ap.parse_args(argv)
     meter = Meter()
     wp.init()
@@ -119,6 +156,7 @@ def main(argv=None):
     fl = make_fluid(case, a.device)
     nu = make_nuclei(case, a.device)
     nu.couple(fl)
+    nu.solver.near_kernels = not a.full_kernels
     t = 0.0
     for _ in range(a.lead):  # compiles
         t += advance_coupled(fl, nu, t)
@@ -144,11 +182,14 @@ def main(argv=None):
     meter.on = False
     S = a.steps
     out = {"device": a.device, "n": a.n, "cells": a.n ** 3, "count": a.count, "steps": S,
+           "near_kernels": nu.solver.near_kernels,
            "phase_ms": {k: 1e3 * v / S for k, v in phases.items()},
            "launch_ms": {k: 1e3 * v / S for k, v in sorted(meter.launch_s.items(), key=lambda kv: -kv[1])},
            "launches_per_step": {k: v / S for k, v in meter.launch_n.items()},
            "radix_sort_ms": 1e3 * meter.sort_s / S,
            "host_per_step": {k: v / S for k, v in meter.c.items()}}
+    if a.ab:
+        out["ab"] = ab_kernels(fl, nu, t, a.ab)
     txt = json.dumps(out, indent=1)
     print(txt)
     if a.json:

@@ -1,7 +1,8 @@
 """Nuclei benchmark: nuclei-steps per second and the coupled step against the fluid alone (issue 11, Performance).
 
 ``run_bench(device, nuclei=(10**4, 10**5, 10**6, 10**7), n=256, steps=10, precision="float32",
-kernel_width=1.0, R_median=0.3e-6, ln_sigma=0.5, p_eq=1.0e6)``.
+kernel_width=1.0, R_median=0.3e-6, ln_sigma=0.5, p_eq=1.0e6, near_kernels=True)`` (near_kernels=False: the
+full-grid source and step-rate kernels, NucleiSolver.near_kernels, for an A/B timing).
 
 Set-up (``bench_case``): an n^3 water grid of dx = 15.625 um (L = n dx: 4 mm at n = 256; the same dx at every n,
 so a count N on n^3 has the per-cell density of N (256 / n)^3 on 256^3), far field all round at 1 bar, time.cfl
@@ -128,7 +129,7 @@ def _fluid_only(case: Case, device, dev, steps: int) -> float:
 
 def run_bench(device, nuclei=(10**4, 10**5, 10**6, 10**7), n: int = 256, steps: int = 10,
               precision: str = "float32", kernel_width: float = 1.0, R_median: float = 0.3e-6, ln_sigma: float = 0.5,
-              p_eq: float = 1.0e6) -> dict:
+              p_eq: float = 1.0e6, near_kernels: bool = True) -> dict:
     dev = device.warp if hasattr(device, "warp") else str(device)
     counts = [int(nuclei)] if np.ndim(nuclei) == 0 else [int(c) for c in nuclei]
     steps = max(int(steps), 1)
@@ -137,12 +138,12 @@ def run_bench(device, nuclei=(10**4, 10**5, 10**6, 10**7), n: int = 256, steps: 
     out = {"device": wp.get_device(dev).name, "grid": f"{n}^3", "dx_m": DX, "precision": precision,
            "kernel_width": kernel_width, "stencil": "sigma = kernel_width x max(dx, R), +-ceil(3 sigma / dx) cells",
            "R_median_m": R_median, "ln_sigma": ln_sigma, "p_eq_Pa": p_eq, "p_liquid_Pa": P_LIQUID, "steps": steps,
-           "isolated_median_collapse_s": t_collapse, "rows": []}
+           "near_kernels": bool(near_kernels), "isolated_median_collapse_s": t_collapse, "rows": []}
     t_fluid = _fluid_only(case0, device, dev, steps)  # independent of the count
     for count in counts:
         try:
             row = _one_count(device, dev, n, count, steps, precision, kernel_width, R_median, ln_sigma, p_eq,
-                             t_collapse, t_fluid)
+                             t_collapse, t_fluid, near_kernels)
         except BlowUp as e:  # keep the other counts' rows (the bench's purpose is the table)
             row = {"nuclei": count, "error": str(e)}
         out["rows"].append(row)
@@ -151,12 +152,13 @@ def run_bench(device, nuclei=(10**4, 10**5, 10**6, 10**7), n: int = 256, steps: 
 
 
 def _one_count(device, dev, n, count, steps, precision, kernel_width, R_median, ln_sigma, p_eq, t_collapse,
-               t_fluid) -> dict:
+               t_fluid, near_kernels=True) -> dict:
     case = bench_case(n, count, precision, kernel_width, R_median, ln_sigma, p_eq)
     fl = make_fluid(case, device)
     nu = make_nuclei(case, device)
     nu.couple(fl)  # as build_simulation: the source hook is in place before the first step
     s = nu.solver
+    s.near_kernels = bool(near_kernels)  # False: the full-grid source / step-rate kernels (the A/B baseline)
     t = 0.0
     lead = 0
 
