@@ -7,7 +7,9 @@ Works on arrays and option sections (no Case).  Per coupled step (gpucav.simulat
     step(t, dt)   eq. 15 + eq. 16 per nucleus with adaptive Dormand-Prince sub-steps, p_enc linear between
                   the samples at t and t + dt (so dp_enc/dt, the Keller-Miksis term, is the secant slope)
     deposit()     void fraction, its rate and the drag/lift reaction on the grid (fixed-order gather)
-    source(...)   the fluid's SourceHook: the deposited field as volumetric sources (kernels/nuclei/projection.py)
+    source(...)   the fluid's SourceHook: the deposited field as volumetric sources (kernels/nuclei/projection.py);
+                  while the field is the last deposit's, source and max_dt read it (and q, w) only in the
+                  deposit's near cells, bitwise the full-grid kernels (tests/test_nuclei_sources_near.py)
 
 Determinism: the deposit sorts the nuclei by home cell (Warp's radix sort, stable) and each cell sums its
 neighbours' nuclei in (cell, sorted position) order; the only atomics are integer counters and float
