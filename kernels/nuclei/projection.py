@@ -127,10 +127,12 @@ def build(real, ns, max_registers=None) -> None:
                               nx: int, ny: int, ncell: int, out: wp.array(dtype=f64)):
         """field_step_rates' three maxima, bitwise, over the cells of ``near`` only and with one atomic_max per block
         and quantity instead of three per cell (rates_launch: launch dim (blocks, B), block_dim B; thread (b, l)
-        takes flat cell b B + l, i fastest; cells past ``ncell`` give 0).  Exact: ``near`` is the last deposit's mask, outside which
-        that deposit wrote +0 to every row, so those cells' three values are +0, which changes no maximum preset to
-        0; a maximum does not depend on the order, and Warp's float max and tile_max both skip NaN as atomic_max
-        does (NucleiSolver.max_dt uses it while the field is the last deposit's: NucleiSolver._field_clean)."""
+        takes flat cell b B + l, i fastest; cells past ``ncell`` give 0).  Exact: ``near`` is the last deposit's
+        mask, outside which that deposit wrote +0 to every row, so those cells' three values are +0, which changes
+        no maximum preset to 0, and a maximum does not depend on the order in which it is taken (for a field without
+        NaN: Warp's fmax-based max, tile_max and atomic_max skip NaN, as the fluid's block-reduced max_signal_rate
+        relies on, but a NaN in the field comes only from a broken nucleus, which stops the run).  NucleiSolver.max_dt
+        uses it while the field is the last deposit's (NucleiSolver._field_clean)."""
         b, lane = wp.tid()
         c = b * wp.block_dim() + lane
         r0 = f64(0.0)
