@@ -336,6 +336,14 @@ ZP)  # after Z: where fig28's float32 pit_radius goes on CUDA (par28: -1.81 % vs
   TAIL=8 step bench_coating 150 $G bench coating --device cuda --arg particles=1000000 --arg legacy=tools/bench_legacy --json "$OUT/bench_coating.json"
   TAIL=20 step nuclei_prof 200 python3 tools/nuclei_overhead_profile.py --device cuda --n 256 --count 1000000
   ;;
+NK)  # issue 11, next session (~300 s): 74dfd72's near-cell source / step-rate kernels on CUDA: their A/B against the
+    # full-grid kernels on one state (bytes compared: the CUDA build's exactness; tests/test_nuclei_sources_near.py is CPU-only), the coupled nuclei gpu tests, then
+    # the 1e4 / 1e6 bench with the near kernels and without (the same call, the same card)
+  TAIL=30 step nuclei_ab 200 python3 tools/nuclei_overhead_profile.py --device cuda --n 256 --count 1000000 --steps 3 --ab 20 --json "$OUT/nuclei_ab.json"
+  TAIL=12 step cuda_nuclei 200 $PTALL tests/test_nuclei_coupled.py
+  TAIL=10 step bench_nuclei_near 150 $G bench nuclei --device cuda --arg n=256 --arg "nuclei=[10000,1000000]" --json "$OUT/bench_nuclei_near.json"
+  TAIL=10 step bench_nuclei_full 150 $G bench nuclei --device cuda --arg n=256 --arg "nuclei=[10000,1000000]" --arg near_kernels=false --json "$OUT/bench_nuclei_full.json"
+  ;;
 Z2)  # after Z: issue 11's whole nuclei table (at 962dced only 1e4 and 1e6 fitted) and the old-vs-new nuclei kernels
   TAIL=10 step bench_nuclei 280 $G bench nuclei --device cuda --arg n=256 --arg "nuclei=[10000,100000,1000000,10000000]" --json "$OUT/bench_nuclei.json"
   TAIL=20 step nuclei_kbench 300 python3 tools/nuclei_kernel_bench.py --device cuda --n 256 --count 1000000 --reps 10 --sample-regs 0 --step-regs 0
