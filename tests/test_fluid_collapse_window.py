@@ -13,7 +13,8 @@ from types import SimpleNamespace as NS
 import numpy as np
 import pytest
 
-from gpucav.fluid.adapter import COLLAPSE_DROP_FRACTION, FluidModule, _collapse_minimum
+from gpucav.fluid.adapter import FluidModule
+from gpucav.fluid.collapse import COLLAPSE_DROP_FRACTION, collapse_minimum
 
 P_FAR = 101325.0  # the far-field pressure without a driving (gpucav.fluid.boundaries.p_inf(None, t))
 R0 = 1.0e-5
@@ -46,14 +47,14 @@ def _grow_collapse() -> dict:
 def test_a_plateau_or_a_noisy_last_sample_is_no_collapse_minimum():
     assert COLLAPSE_DROP_FRACTION == 0.05
     # range 7 (1 .. 8): 5 % of it is 0.35 below the peak
-    assert _collapse_minimum([1.0, 4.0, 8.0, 8.0, 7.99, 7.995]) is None  # a plateau (the old rule: index 4)
-    assert _collapse_minimum([1.0, 4.0, 8.0, 7.98]) is None  # one sample a little below the peak
-    assert _collapse_minimum([1.0, 8.0, 7.66]) is None  # fell 0.34 < 0.35
-    assert _collapse_minimum([1.0, 8.0, 7.64]) == 2  # fell 0.36: a collapse in progress, its minimum so far
-    assert _collapse_minimum([1.0, 4.0, 8.0, 7.0, 3.0, 5.0]) == 4
+    assert collapse_minimum([1.0, 4.0, 8.0, 8.0, 7.99, 7.995]) is None  # a plateau (the old rule: index 4)
+    assert collapse_minimum([1.0, 4.0, 8.0, 7.98]) is None  # one sample a little below the peak
+    assert collapse_minimum([1.0, 8.0, 7.66]) is None  # fell 0.34 < 0.35
+    assert collapse_minimum([1.0, 8.0, 7.64]) == 2  # fell 0.36: a collapse in progress, its minimum so far
+    assert collapse_minimum([1.0, 4.0, 8.0, 7.0, 3.0, 5.0]) == 4
     # a collapse from the start falls by its whole range, however short the run (the CI-sized goldens)
-    assert _collapse_minimum([8.0, 7.999, 7.998]) == 2
-    assert _collapse_minimum([1.0, 2.0, 3.0, 3.5]) is None and _collapse_minimum([math.nan, 3.0]) == 1
+    assert collapse_minimum([8.0, 7.999, 7.998]) == 2
+    assert collapse_minimum([1.0, 2.0, 3.0, 3.5]) is None and collapse_minimum([math.nan, 3.0]) == 1
 
 
 def test_the_wall_centre_peak_is_the_collapse_peak_after_the_volume_maximum():
@@ -121,8 +122,8 @@ def test_a_constant_volume_splits_nothing_and_a_nonfinite_volume_is_ignored():
     assert "t_min_volume" not in s and "R_eq_min" not in s
     assert (s["t_peak_wall_center"], s["peak_wall_center_pressure"]) == (1.0e-6, 4.0e6)  # the whole run
     # an infinite sample is no volume: the range (and the 5 % rule) comes from the finite ones
-    assert _collapse_minimum([1.0, 8.0, -math.inf, 7.0]) == 3
-    assert _collapse_minimum([math.nan]) is None and _collapse_minimum([math.nan, 2.0, math.nan]) == 1
+    assert collapse_minimum([1.0, 8.0, -math.inf, 7.0]) == 3
+    assert collapse_minimum([math.nan]) is None and collapse_minimum([math.nan, 2.0, math.nan]) == 1
 
 
 def test_a_model_that_only_grows_has_no_collapse_minimum_and_no_time_ratio():

@@ -8,30 +8,30 @@ import math
 
 import numpy as np
 
-from gpucav.fluid.adapter import _collapse_minimum, _growth_peak
+from gpucav.fluid.collapse import collapse_minimum, growth_peak
 
 
 def test_a_bubble_that_grows_then_collapses_has_its_minimum_after_the_peak():
     # grows 1 -> 8, collapses to 3 (above the initial 1), rebounds to 5: the minimum is the collapse (index 4)
     v = [1.0, 4.0, 8.0, 6.0, 3.0, 5.0, 4.0]
-    assert _growth_peak(v) == 2
-    assert _collapse_minimum(v) == 4
+    assert growth_peak(v) == 2
+    assert collapse_minimum(v) == 4
 
 
 def test_a_collapse_from_the_start_keeps_the_global_minimum():
     v = [8.0, 6.0, 2.0, 0.5, 1.5, 1.0]
-    assert _collapse_minimum(v) == int(np.argmin(v)) == 3
+    assert collapse_minimum(v) == int(np.argmin(v)) == 3
 
 
 def test_a_bubble_still_growing_at_the_end_has_no_minimum():
-    assert _collapse_minimum([1.0, 2.0, 3.0, 3.5]) is None
-    assert _growth_peak([1.0, 2.0, 3.0, 3.5]) == 3
+    assert collapse_minimum([1.0, 2.0, 3.0, 3.5]) is None
+    assert growth_peak([1.0, 2.0, 3.0, 3.5]) == 3
 
 
 def test_nan_samples_before_a_handoff_are_skipped():
     nan = math.nan
     v = [nan, nan, 5.0, 4.0, 1.0, 2.0]  # the fluid phase starts at index 2 (a BEM hand-off)
-    assert _growth_peak(v) == 2
-    assert _collapse_minimum(v) == 4
-    assert _collapse_minimum([nan, nan, 3.0]) == 2  # one finite sample is its own minimum
-    assert _growth_peak([nan, nan]) is None and _collapse_minimum([nan]) is None
+    assert growth_peak(v) == 2
+    assert collapse_minimum(v) == 4
+    assert collapse_minimum([nan, nan, 3.0]) == 2  # one finite sample is its own minimum
+    assert growth_peak([nan, nan]) is None and collapse_minimum([nan]) is None

@@ -11,7 +11,7 @@ from ..io.plots import figure, save_figure
 from ..parallel import whole_from_pieces
 from .boundaries import p_inf
 from .events import EventStats, center_index
-from .collapse import collapse_peaks
+from .collapse import collapse_minimum, collapse_peaks, volume_varies, wall_center_items
 from .handoff import HandoffReport, first_impact_peak, gas_reference_density, handoff_conserved, material_roles
 from .options import SIDES, Boundary, Clock, Report, wall_side
 from .probes import WallMaps, WallShearMaps, probe_cells
@@ -23,107 +23,6 @@ from .solver import FluidSolver
 log = logging.getLogger(__name__)
 
 VOLUME_EVERY = 10  # report 'wall_collapse': gas volume recorded every this many fluid steps [-]
-
-
-#: a collapse minimum needs a real fall after the volume's peak: at least this fraction of the run's volume range
-#: (peak minus the smallest finite volume).  A bubble collapsing from the start falls by its whole range (always
-#: passes, as before); a bubble that grew and then ends on a plateau, or with one sample a little below its peak,
-#: has given back only round-off or sampling noise of its growth (well under 1 %) and has not collapsed yet [-]
-COLLAPSE_DROP_FRACTION = 0.05
-
-
-def _growth_peak(v) -> int | None:
-    """Index of the gas volume's largest finite sample, or None with no finite sample.  A bubble released at
-    high pressure (Fig. 18) or pulled by a pressure drop first grows: its collapse minimum, and any jet impact,
-    come after that peak; the wall-pressure peaks before it are the release wave, and the volume minimum
-    before it is the initial state.  The peak is the run's largest volume (for a driven bubble of several
-    cycles: the largest cycle's, not necessarily the first; of equal samples, the first)."""
-    v = np.asarray(v, dtype=float)
-    live = np.flatnonzero(np.isfinite(v))
-    if live.size == 0:
-        return None
-    return int(live[np.argmax(v[live])])
-
-
-def _collapse_minimum(v, drop: float = COLLAPSE_DROP_FRACTION) -> int | None:
-    """Index of the smallest finite gas volume at or after the volume's peak (for a bubble that first grows:
-    its collapse minimum, not the initial state); None with no finite sample, and None while the bubble has
-    not collapsed: after its peak the volume never fell below the peak by ``drop`` of the run's volume range
-    (peak minus the smallest finite volume) -- still growing at the end, on a plateau, or one sample just
-    below the peak.  One finite sample (a fluid phase that starts just before the end) is its own minimum; a
-    volume constant over two or more samples (range 0) gives its peak (the summary asks _volume_varies
-    first).  A run that ends while the bubble still falls reports its last sample: the collapse so far."""
-    k_peak = _growth_peak(v)
-    if k_peak is None:
-        return None
-    v = np.asarray(v, dtype=float)
-    finite = np.isfinite(v)
-    tail = np.where(finite[k_peak:], v[k_peak:], np.inf)
-    k = k_peak + int(np.argmin(tail))
-    span = v[k_peak] - float(v[finite].min())
-    if np.count_nonzero(finite) > 1 and v[k_peak] - v[k] < drop * span:
-        return None
-    return k
-
-
-def _collapse_window(t, v, eps: float) -> float | None:
-    """The time from which the wall-centre pressure belongs to the bubble's collapse: the gas volume's peak
-    (the release wave before it is no collapse load); -inf with no gas volume or one that does not vary beyond
-    round-off (_volume_varies: nothing to split the run at); None while the bubble has not collapsed
-    (_collapse_minimum is None): then the run has no collapse peak and no jet impact."""
-    if v is None or not _volume_varies(v, eps):
-        return -math.inf
-    if _collapse_minimum(v) is None:
-        return None
-    return float(np.asarray(t, dtype=float)[_growth_peak(v)])
-
-
-def wall_center_items(t, pw, v, p_far: float, eps: float) -> dict[str, tuple[float, str]]:
-    """The summary's wall-centre items from the sampled wall-centre pressure ``pw`` (NaN before a BEM hand-off
-    is skipped), the gas volume ``v`` on the same samples (None without gas) and the far-field pressure:
-
-    * ``t_peak_wall_center`` / ``peak_wall_center_pressure``: the largest sample at or after the gas volume's
-      peak (the collapse's wall load; for a bubble that first grows, the release wave's peak before the
-      volume maximum is not it); over the whole run without gas or with a volume constant to round-off;
-    * ``t_jet_impact``: the first local maximum in that window above both 2 |p_far| and a quarter of
-      peak_wall_center_pressure (the wall-face pressure follows the approaching jet's small pressure wiggles;
-      those are not impacts); sampled series: resolution = sample spacing;
-    * ``wall_center_peak_count``: how many such local maxima the window holds (only after the volume peak).
-
-    None of them with two samples or fewer, with no finite pressure in the window, or while the bubble has not
-    collapsed (_collapse_minimum is None: still growing at the end, on a plateau)."""
-    pw, tt = np.asarray(pw, dtype=float), np.asarray(t, dtype=float)
-    if len(pw) <= 2:
-        return {}
-    t_after = _collapse_window(tt, v, eps)
-    if t_after is None:
-        return {}
-    live = np.isfinite(pw)  # NaN before a BEM hand-off
-    pw, tt = pw[live], tt[live]
-    win = np.flatnonzero(tt >= t_after)
-    if win.size == 0:
-        return {}
-    k = int(win[np.argmax(pw[win])])
-    out = {"t_peak_wall_center": (float(tt[k]), "s"), "peak_wall_center_pressure": (float(pw[k]), "Pa")}
-    thr = max(2.0 * abs(p_far), 0.25 * float(pw[k]))
-    peaks = [i for i in range(1, len(pw) - 1) if pw[i] >= pw[i - 1] and pw[i] > pw[i + 1] and pw[i] > thr
-             and tt[i] >= t_after]
-    if peaks:
-        out["t_jet_impact"] = (float(tt[peaks[0]]), "s")
-        out["wall_center_peak_count"] = (float(len(peaks)), "1")
-    return out
-
-
-def _volume_varies(v, eps: float) -> bool:
-    """Whether a gas-volume history has a minimum worth a time: not when two or more finite samples agree to
-    1000 eps of the run's float type (a gas filling a closed domain, as in sod, keeps its volume to
-    round-off, and the arg-min of round-off is noise: CUDA's and the CPU's differ); one finite sample (a
-    fluid phase that starts at a hand-off just before the end) is its own minimum."""
-    v = np.asarray(v, dtype=float)
-    v = v[np.isfinite(v)]
-    if v.size < 2:
-        return v.size == 1
-    return float(v.max() - v.min()) > 1000.0 * eps * float(np.abs(v).max())
 
 
 class FluidModule:
@@ -369,7 +268,7 @@ class FluidModule:
 
         * ``t_min_volume`` / ``R_eq_min``: the smallest gas volume at or after the volume's peak (a collapse
           from the start: the run's minimum); absent while the bubble has not collapsed, i.e. after its peak
-          the volume never fell by COLLAPSE_DROP_FRACTION (5 %) of the run's volume range below the peak (still
+          the volume never fell by collapse.COLLAPSE_DROP_FRACTION (5 %) of the run's volume range below the peak (still
           growing at the end, a plateau, one noisy last sample), or when the volume is constant to round-off;
           report 'wall_collapse' takes them from its finer volume history (every VOLUME_EVERY fluid steps);
         * ``t_peak_wall_center`` / ``peak_wall_center_pressure``: the largest sampled wall-centre pressure at or
@@ -393,10 +292,10 @@ class FluidModule:
                 vol = series["fluid_gas_volume"] if self.gas and "fluid_gas_volume" in series else None
                 out.update(wall_center_items(series["t"], series["fluid_p_wall_center"], vol,
                                              p_inf(self.case.driving, 0.0), self._eps))
-        if self.gas and "fluid_gas_volume" in series and _volume_varies(series["fluid_gas_volume"], self._eps):
+        if self.gas and "fluid_gas_volume" in series and volume_varies(series["fluid_gas_volume"], self._eps):
             # the smallest volume after the volume peak (a bubble that first grows: its collapse, not t = 0);
-            # none while the bubble has not collapsed (_collapse_minimum: fell < 5 % of its range after the peak)
-            k = _collapse_minimum(series["fluid_gas_volume"])
+            # none while the bubble has not collapsed (collapse_minimum: fell < 5 % of its range after the peak)
+            k = collapse_minimum(series["fluid_gas_volume"])
             if k is not None:
                 out["t_min_volume"] = (float(series["t"][k]), "s")
                 out["R_eq_min"] = (float(series["fluid_R_eq"][k]), "m")
@@ -436,7 +335,7 @@ class FluidModule:
             tv, vv = np.asarray(self.gas_volume_history, dtype=float).reshape(-1, 2).T
             out.update(collapse_peaks(th, pm, rm, tv, vv))
             # the minimum from every 10th step, not from the (sparse) samples; after the volume peak, as above
-            k = _collapse_minimum(vv) if _volume_varies(vv, self._eps) else None
+            k = collapse_minimum(vv) if volume_varies(vv, self._eps) else None
             if k is not None:
                 out["t_min_volume"] = (float(tv[k]), "s")
                 v = float(vv[k])  # as equivalent_radius(): a sphere's radius in r-z / 3D, the area per length in 2D

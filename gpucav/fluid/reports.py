@@ -92,7 +92,7 @@ def bubble_comparison(series: dict[str, np.ndarray], R0: float, t_min_volume: fl
     window, the same with R_eq normalised by its initial value (removes the volume error of the initial cut
     cells), the smallest R / R0 the window reached, and, if the model's minimum lies inside the run and the
     fluid has a collapse minimum, ``t_min_volume_over_bubble_t_min``: the fluid summary's ``t_min_volume``
-    (the smallest gas volume after the volume's peak, gpucav.fluid.adapter._collapse_minimum; NaN when it has
+    (the smallest gas volume after the volume's peak, gpucav.fluid.collapse.collapse_minimum; NaN when it has
     none, e.g. still growing) over the model's minimum time."""
     t, rq, r = (np.asarray(series[k], dtype=float) for k in ("t", "fluid_R_eq", "R"))
     ok = np.isfinite(t) & np.isfinite(rq) & np.isfinite(r)
