@@ -246,10 +246,11 @@ W)  # issue 15: one bubble-particle run per call in 3D at 16 cells across the 13
   P=${P:-fig21}
   particle_run "$P"
   WL=${WL:-450}
-  [[ -n $PC && ! -f /tmp/runs/$P/summary.json ]] && TAIL=40 step "$P" $((WL + 90)) $G run $PC --device cuda --no-progress --set output.vtk_frames=0 --set output.checkpoints=6 --out /tmp/runs/$P --wall-limit "$WL" --param cell=0.8e-6 $PA ${RESTARTP:+--restart "$RESTARTP"}
+  [[ -n $PC && ! -f /tmp/runs/$P/summary.json ]] && TAIL=40 step "$P" $((WL + 90)) $G run $PC --device cuda --no-progress --set output.vtk_frames=0 --set output.checkpoints=6 --set output.samples=${SAMPLES:-2400} --out /tmp/runs/$P --wall-limit "$WL" --param cell=0.8e-6 $PA ${RESTARTP:+--restart "$RESTARTP"}
   [[ -f /tmp/runs/$P/summary.json ]] && TAIL=3 step "${P}_slices" 90 python3 tools/checkpoint_slices.py /tmp/runs/$P /tmp/runs/$P/slices.png --device cuda
   ;;
-WP)  # issue 15, all four bubble-particle runs at once on the one card (at 962dced, 454k-543k cells, one took
+WP)  # issue 15, all four bubble-particle runs at once on the one card (series at SAMPLES=2400, 5 ns: session 13's 240
+     # samples, 50 ns, missed part of the release's first load spike; at 962dced, 454k-543k cells, one took
      # 301-307 s alone on an H100, ~4 ms a step, launch- and host-bound; since 3384716 the 60 um margins make
      # 1.18-1.35M cells, ~73-76k steps, an estimated 380-530 s alone; four processes share the GPU and the host's
      # cores), each under its own wall limit WL (default: what BUDGET leaves, less 130 s: 90 for the checkpoint
@@ -265,7 +266,7 @@ WP)  # issue 15, all four bubble-particle runs at once on the one card (at 962dc
     RK=/tmp/runs/$P/checkpoints/wall_limit.h5
     echo "=== $P (background, wall limit $WL s)"
     ( t0=$(date +%s); timeout $((WL + 90)) $G run $PC --device cuda --no-progress --set output.vtk_frames=0 \
-        --set output.checkpoints=6 --out /tmp/runs/$P --wall-limit "$WL" --param cell=0.8e-6 $PA \
+        --set output.checkpoints=6 --set output.samples=${SAMPLES:-2400} --out /tmp/runs/$P --wall-limit "$WL" --param cell=0.8e-6 $PA \
         $([[ -f $RK ]] && echo --restart $RK) > "$OUT/$P.log" 2>&1; echo "rc=$? $(( $(date +%s) - t0 )) s" >> "$OUT/$P.log" ) &
     pids+=($!)
   done
