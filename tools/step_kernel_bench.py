@@ -6,7 +6,7 @@ vary from cell to cell and the viscous stresses are not zero):
   ``wp.atomic_max`` per cell (a compare-and-swap loop on CUDA), update_stage reading every row of the extra
   (viscous) right-hand side;
 * ``new``: the solver's kernels (kernels/fluid/diagnostics.py, viscous.py, update.py; 2026-12-25, step-fast):
-  a block's maximum by wp.tile_max, then one atomic_max per block of 256 cells (diagnostics.reduce_launch);
+  a block's maximum by wp.tile_max, then one atomic_max per block of 256 cells (gpucav.kernels.launch.reduce_launch);
   update_stage reading the extra rows from ``extra_from`` on (3N with viscosity and no source).
 
     python tools/step_kernel_bench.py CASE [--param name=value ...] [--set a.b=value ...] [--reps 20]
@@ -49,7 +49,7 @@ def main(argv=None) -> int:
 
     import step_stored_kernels
     from gpucav.kernels.fluid import kernels_for
-    from gpucav.kernels.fluid.diagnostics import reduce_launch
+    from gpucav.kernels.launch import reduce_launch
 
     sim, sv, state = stirred_fluid(a)
     g, real, dev = sv.grid, sv.real, sv.device

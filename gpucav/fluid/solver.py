@@ -33,7 +33,7 @@ from .. import parallel
 from ..parallel import Decomposition, HaloExchange
 from ..kernels.fluid import kernels_for, stage_kernels_for, viscous_kernels_for
 from ..kernels.fluid.clock import BAD, BAD_DT, CFL, CLOCK_SIZE, DT, DT_MAX, MEM_T, STEPS, T, T_END, T_EVENT, TOL, VISC
-from ..kernels.fluid.diagnostics import reduce_launch
+from ..kernels.launch import reduce_launch
 from ..materials import MieGruneisen, material_table
 from .boundaries import Boundaries
 from .initial import initial_conserved, inflow_primitives
@@ -467,7 +467,7 @@ class FluidSolver:
     def _signal_rates(self) -> None:
         """self._rate = max (|u| + c) / dx, self._nu_rate = max nu / dx^2 (viscous) over the current primitives."""
         g = self.grid
-        # one atomic max a block of cells, not one a cell (diagnostics.reduce_launch; bitwise the same maximum)
+        # one atomic max a block of cells, not one a cell (kernels/launch.py reduce_launch; bitwise the same maximum)
         dims, bd, extents = reduce_launch(g.interior_shape, self.device)
         self._rate.zero_()
         wp.launch(self.k.max_signal_rate, dim=dims, block_dim=bd, device=self.device,

@@ -25,7 +25,8 @@ import numpy as np
 import warp as wp
 
 from ..kernels.nuclei import NFIELD, kernels_for
-from ..kernels.nuclei.projection import SCAP, deposit_rows_alloc, rates_launch
+from ..kernels.launch import reduce_launch
+from ..kernels.nuclei.projection import SCAP, deposit_rows_alloc
 from .options import NucleiConfig, StepLimit
 
 SIDE_CODES = {"wall": 1, "no_slip_wall": 1, "nozzle": 1, "symmetry": 2}  # nozzle: the plate (and orifice) reflect
@@ -349,7 +350,7 @@ class NucleiSolver:
                 wp.launch(self.k.field_step_rates, dim=tuple(f.shape[1:]), device=self.device,
                           inputs=[f, float(c.alpha_max)], outputs=[self.grid_rates])
             else:  # the same maxima, from the mask's cells and one atomic max a block (the kernel's docstring)
-                dims, bd, ext = rates_launch(tuple(f.shape[1:]), self.device)
+                dims, bd, ext = reduce_launch(tuple(f.shape[1:]), self.device)
                 wp.launch(self.k.field_step_rates_near, dim=dims, block_dim=bd, device=self.device,
                           inputs=[f, near, float(c.alpha_max), *ext], outputs=[self.grid_rates])
             a1, a2, kr = (self._global_max(float(v)) for v in self.grid_rates.numpy())

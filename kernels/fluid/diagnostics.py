@@ -2,19 +2,6 @@
 
 import warp as wp
 
-REDUCE_BLOCK = 256  # threads per block of the block-reduced maxima (Warp's default block_dim: no extra build)
-
-
-def reduce_launch(shape, device) -> tuple[tuple[int, int], int | None, list[int]]:
-    """(launch dim, block_dim, [nx, ny, ncell]) of a block-reduced kernel (max_signal_rate, max_viscous_rate)
-    over an interior of ``shape`` (nk, nj, ni): blocks of REDUCE_BLOCK threads on CUDA; on the CPU, where Warp's
-    tiles are one thread wide, blocks of one and block_dim None (the module's default: no second CPU build)."""
-    nk, nj, ni = shape
-    ncell = nk * nj * ni
-    if wp.get_device(device).is_cuda:
-        return ((ncell + REDUCE_BLOCK - 1) // REDUCE_BLOCK, REDUCE_BLOCK), REDUCE_BLOCK, [ni, nj, ncell]
-    return (ncell, 1), None, [ni, nj, ncell]
-
 
 def build(real, ns) -> None:
     Arr = wp.array4d(dtype=real)
@@ -33,7 +20,7 @@ def build(real, ns) -> None:
                         hx: int, hy: int, hz: int, nx: int, ny: int, ncell: int, out: Vec):
         """out[0] = max(out[0], max over cells of (|u| + c) / dx_min,cell), so that eq. 22 gives dt = CFL / out[0].
 
-        Launch dim (blocks, B) with block_dim B (``reduce_launch``): thread (b, l) takes flat interior cell
+        Launch dim (blocks, B) with block_dim B (``gpucav.kernels.launch.reduce_launch``): thread (b, l) takes flat interior cell
         b B + l (cells past ``ncell`` contribute 0, below every rate), the block's maximum (wp.tile_max) goes
         to out[0] with one atomic_max from lane 0 instead of one per cell (until b61c743: one per cell, a
         compare-and-swap loop on CUDA; tools/step_stored_kernels.py).  A maximum is exact and Warp's float max

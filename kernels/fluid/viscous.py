@@ -328,7 +328,7 @@ def build(real, ns, max_registers=None) -> None:
                          nx: int, ny: int, ncell: int, out: Vec):
         """out[0] = max(out[0], max over cells of nu / dx_min^2) (nu = mu_mix / rho), for dt <= 1 / (2 dim out).
 
-        Block-reduced as diagnostics.max_signal_rate (launch: diagnostics.reduce_launch): flat interior cell
+        Block-reduced as diagnostics.max_signal_rate (launch: kernels/launch.py reduce_launch): flat interior cell
         b B + l, the block's wp.tile_max, one atomic_max a block (until b61c743 one a cell:
         tools/step_stored_kernels.py); the same value bit for bit."""
         b, lane = wp.tid()

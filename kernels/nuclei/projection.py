@@ -18,21 +18,6 @@ FASTX = 6
 XWeights = wp.types.vector(length=2 * FASTX + 1, dtype=f64)
 
 
-#: threads per block of field_step_rates_near (block-reduced maxima; Warp's default block_dim: no extra build)
-RATES_BLOCK = 256
-
-
-def rates_launch(shape, device) -> tuple[tuple[int, int], int | None, list[int]]:
-    """(launch dim, block_dim, [nx, ny, ncell]) of field_step_rates_near over a field of cells ``shape`` (nz, ny,
-    nx): blocks of RATES_BLOCK threads on CUDA; on the CPU, where Warp's tiles are one thread wide, blocks of one
-    and block_dim None (the module's default), as the fluid's diagnostics.reduce_launch."""
-    nz, ny, nx = shape
-    ncell = nz * ny * nx
-    if wp.get_device(device).is_cuda:
-        return ((ncell + RATES_BLOCK - 1) // RATES_BLOCK, RATES_BLOCK), RATES_BLOCK, [nx, ny, ncell]
-    return (ncell, 1), None, [nx, ny, ncell]
-
-
 #: DepositRows.rec's rows before the kernel tables: Z_0 Z_1 Z_2, V, dV/dt, d^2V/dt^2, force (3), deposited radius
 REC_HEAD = 8
 
@@ -126,8 +111,8 @@ def build(real, ns, max_registers=None) -> None:
     def field_step_rates_near(field: wp.array4d(dtype=f64), near: wp.array3d(dtype=wp.uint8), alpha_max: f64,
                               nx: int, ny: int, ncell: int, out: wp.array(dtype=f64)):
         """field_step_rates' three maxima, bitwise, over the cells of ``near`` only and with one atomic_max per block
-        and quantity instead of three per cell (rates_launch: launch dim (blocks, B), block_dim B; thread (b, l)
-        takes flat cell b B + l, i fastest; cells past ``ncell`` give 0).  Exact: ``near`` is the last deposit's
+        and quantity instead of three per cell (gpucav.kernels.launch.reduce_launch: launch dim (blocks, B),
+        block_dim B; thread (b, l) takes flat cell b B + l, i fastest; cells past ``ncell`` give 0).  Exact: ``near`` is the last deposit's
         mask, outside which that deposit wrote +0 to every row, so those cells' three values are +0, which changes
         no maximum preset to 0, and a maximum does not depend on the order in which it is taken (for a field without
         NaN: Warp's fmax-based max, tile_max and atomic_max skip NaN, as the fluid's block-reduced max_signal_rate
