@@ -112,9 +112,17 @@ def test_viscous_3d_two_ranks_bitwise(tmp_path):
     assert np.array_equal(global_q(two / "checkpoints" / "final.h5"), global_q(one / "checkpoints" / "final.h5"))
 
 
-def test_rayleigh_3d_four_ranks_bitwise(tmp_path):
-    """3D octant (symmetry planes, radiation far field, stretched axes) on a 2 x 2 x 1 decomposition."""
-    one = run(1, "rayleigh_collapse_compressible_3d", tmp_path / "one", *R3D, "--set", "output.vtk_frames=1")
+@pytest.fixture(scope="module")
+def r3d_one(tmp_path_factory):
+    """The 3D octant collapse on one rank (with a VTK frame): the reference of the 3D multi-rank tests."""
+    return run(1, "rayleigh_collapse_compressible_3d", tmp_path_factory.mktemp("r3d") / "one", *R3D,
+               "--set", "output.vtk_frames=1")
+
+
+def test_rayleigh_3d_four_ranks_bitwise(tmp_path, r3d_one):
+    """3D octant (symmetry planes, radiation far field, stretched axes) on a 2 x 2 x 1 decomposition (the default
+    fluid.halo_overlap: the exchange overlapped with the faces that need no halo)."""
+    one = r3d_one
     four = run(4, "rayleigh_collapse_compressible_3d", tmp_path / "four", *R3D, "--set", "output.vtk_frames=1")
     assert summary(four) == summary(one)
     assert np.array_equal(global_q(four / "checkpoints" / "final.h5"), global_q(one / "checkpoints" / "final.h5"))
@@ -125,3 +133,36 @@ def test_rayleigh_3d_four_ranks_bitwise(tmp_path):
     for name in ("p", "rho", "vorticity_z"):
         np.testing.assert_array_equal(np.asarray(joined.cell_data[name]), np.asarray(serial.cell_data[name]))
     assert "fluid_00000.pvtr" in (four / "fluid.pvd").read_text()
+
+
+@pytest.mark.parametrize("ranks", [2, 4])
+def test_overlapped_halo_equals_blocking(ranks):
+    """tests/mpi_halo_check.py on 2 and 4 ranks: the nonblocking exchange (edges and corners sent directly)
+    leaves every padded cell as the blocking per-axis fill does, on 1D-3D grids with uneven blocks and periodic
+    axes; and FluidSolver steps of sod and the 3D octant on every split path end bitwise in the same state with
+    fluid.halo_overlap on as off, the overlapped ones through one pending exchange a stage."""
+    cmd = [MPIEXEC, "-n", str(ranks), sys.executable, str(Path(__file__).with_name("mpi_halo_check.py"))]
+    res = subprocess.run(cmd, env={**os.environ, **ENV}, capture_output=True, text=True, timeout=240)
+    assert res.returncode == 0, f"{res.stdout[-3000:]}\n{res.stderr[-3000:]}"
+    lines = [x for x in res.stdout.splitlines() if ": equal" in x]
+    assert len(lines) == 7 + 2 + 8 and "DIFFERENT" not in res.stdout, res.stdout
+
+
+def test_rayleigh_3d_two_ranks_blocking_and_overlapped(tmp_path, r3d_one):
+    """The same 2 x 1 x 1 run with the blocking exchange (fluid.halo_overlap=false) and the overlapped one: both
+    bitwise equal to one rank (summary and final state)."""
+    runs = {flag: run(2, "rayleigh_collapse_compressible_3d", tmp_path / flag, *R3D,
+                      "--set", f"fluid.halo_overlap={flag}") for flag in ("false", "true")}
+    for out in runs.values():
+        assert summary(out) == summary(r3d_one)
+        assert np.array_equal(global_q(out / "checkpoints" / "final.h5"),
+                              global_q(r3d_one / "checkpoints" / "final.h5"))
+
+
+def test_halo_overlap_setting_is_checked(tmp_path):
+    """A value that is not true/false is a ConfigError naming the field (exit code 2, nothing run)."""
+    res = subprocess.run([sys.executable, "-m", "gpucav.cli", "run", "sod", "--device", "cpu", "--no-progress",
+                          "--out", str(tmp_path / "bad"), "--set", "fluid.halo_overlap=sometimes"],
+                         capture_output=True, text=True, timeout=120)
+    assert res.returncode == 2
+    assert "fluid.halo_overlap" in res.stderr + res.stdout and "true/false" in res.stderr + res.stdout

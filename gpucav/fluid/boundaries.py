@@ -179,8 +179,12 @@ class Boundaries:
         nk, nj, ni = self.solver.grid.interior_shape
         return {0: (nk, nj), 1: (nk, ni), 2: (nj, ni)}[axis]
 
-    def fill(self, w, t: float, clock: bool = False, stage_c: float = 0.0) -> None:
+    def fill(self, w, t: float, clock: bool = False, stage_c: float = 0.0, defer: bool = False):
         """Fill every ghost layer of the primitive array ``w`` for time t.
+
+        ``defer`` (MPI, FluidSolver.halo_overlap): the physical sides are filled, the exchange with the
+        neighbouring blocks is only started, and its gpucav.parallel.PendingHalo is returned (the caller's
+        ``finish()`` completes it); otherwise, and on one rank, the fill is complete on return (None).
 
         ``clock`` (FluidSolver.step_on_clock): the stage time is the device clock's t + stage_c dt, and the
         radiation memory's step and rate storage follow it on the device (kernels/fluid/clock.py); every other
@@ -243,7 +247,10 @@ class Boundaries:
                     wp.launch(self.kj.no_slip_quadratic_ghost, dim=self.transverse_shape(ax), device=sv.device,
                               inputs=[sv.nmat, g.dim, ax, s, g.halo, g.cells[ax], *g.halos], outputs=[w])
         if getattr(sv, "halo", None) is not None:  # MPI: the sides between blocks, after the physical ones
+            if defer:
+                return sv.halo.start(w)
             sv.halo.fill(w)
+        return None
 
     def reset_memory(self) -> None:
         """Zero the far-field memory V (a new trajectory whose earlier history is unknown)."""

@@ -332,6 +332,10 @@ class FluidConfig:
     check_every: int = 1  # NaN / negativity check every this many steps [-] (device clock: after every graph_steps run)
     clock: Clock = Clock.DEVICE  # dt on the device ('device', where the case allows it) or on the host every step
     graph_steps: int = 16  # device clock: steps per host round trip (one CUDA graph of this many steps on CUDA) [-]
+    # MPI: the stage's halo exchange is posted nonblocking and the face fluxes that read no ghost of an internal
+    # block side are computed while it travels (FluidSolver.halo_overlap); false: the blocking per-axis exchange.
+    # Bitwise the same result either way (tests/test_mpi.py); no effect on one rank
+    halo_overlap: bool = True
     report: Report = Report.NONE
     boundaries: BoundaryConfig = field(default_factory=BoundaryConfig)
     initial: InitialConfig = field(default_factory=InitialConfig)

@@ -16,6 +16,14 @@ shared by the axes plus a summed right-hand side), 'split_x' (x-face fluxes only
 the update) and 'pencil' (split_x with the last axis swept in segments, its faces evaluated once);
 gpucav/fluid/memory.py lists the arrays of each.
 
+MPI (fluid.halo_overlap, the default on several ranks): on the split paths each stage's halo exchange is posted
+nonblocking after the physical ghosts are filled, the face fluxes whose stencils read no ghost of an internal
+block side (every face of an axis without one, all but h faces next to each internal side otherwise; on split_x,
+pencil and split_lean the x faces only) are launched, then the exchange is finished and the rim faces follow;
+the stage's other work (viscous stresses, sources, the update) comes after.  On CUDA the launches are
+asynchronous, so the host's wait for the messages overlaps the interior faces; the numbers are the blocking
+exchange's, bit for bit.
+
 Device clock (kernels/fluid/clock.py): ``advance_on_clock`` runs K steps with eq. 22 dt, its clip to the
 stop times and t on the device, one host read per K steps (one CUDA graph on CUDA); the host arithmetic is
 repeated there, so the dt sequence and states are the host loop's bit for bit.
@@ -126,6 +134,10 @@ class FluidSolver:
         self.rk = RK_TABLES[cfg.time_scheme]
         # MPI: the ghosts at the sides between blocks come from the neighbours after the physical sides are filled
         self.halo = HaloExchange(self.par, g, self.nprim, real, dev) if self.par else None
+        #: MPI, split paths: each stage's exchange is started without waiting (HaloExchange.start) and the face
+        #: fluxes whose stencils read no ghost of an internal side are computed before it is finished
+        #: (_fluxes_around_exchange); False: the blocking exchange, then every face.  The same numbers either way
+        self.halo_overlap = bool(cfg.halo_overlap) and self.halo is not None
         self.boundaries = Boundaries(self, cfg.boundaries, driving, inflow_primitives(cfg, self.mats))
         self.viscous = bool(cfg.viscous)
         self.kv = viscous_kernels_for(self.real, self.nmat, self.dim) if self.viscous else None
@@ -280,13 +292,14 @@ class FluidSolver:
                           self.real(self.relax_tolerance), self.real(np.finfo(self.np_real).eps), *g.halos],
                   outputs=[q, self.counters])
 
-    def update_primitives(self, q, t: float, clock: bool = False, stage_c: float = 0.0) -> None:
+    def update_primitives(self, q, t: float, clock: bool = False, stage_c: float = 0.0, defer: bool = False):
         """self.w = primitives of q, ghost cells filled for time t (clock: not on an idle device-clock step, and
-        the ghost fill at the clock's t + stage_c dt)."""
+        the ghost fill at the clock's t + stage_c dt).  ``defer``: Boundaries.fill's (MPI: returns the pending
+        exchange, None otherwise)."""
         g = self.grid
         wp.launch(self.ks.compute_primitives, dim=g.interior_shape, device=self.device,
                   inputs=[q, self.mat, *g.halos, self.clock, 1 if clock else 0], outputs=[self.w])
-        self.boundaries.fill(self.w, t, clock, stage_c)
+        return self.boundaries.fill(self.w, t, clock, stage_c, defer=defer)
 
     def _extra_rhs(self, q, t: float) -> bool:
         """self.rhs = viscous stresses + external sources of q (primitives in self.w); False when there are none."""
@@ -348,25 +361,61 @@ class FluidSolver:
             self._axis_fluxes(ax, fl[ax])
         return fl
 
-    def _axis_fluxes(self, ax: int, out) -> None:
+    def _axis_fluxes(self, ax: int, out, first: int = 0, count: int | None = None) -> None:
+        """out = the fluxes of the faces normal to ``ax`` (all of them, or ``count`` faces from face ``first``
+        along ax: compute_face_flux uses its halo arguments only as the launch's index offset, so a shifted
+        offset and a shorter launch evaluate exactly those faces, with the same numbers)."""
         g, real = self.grid, self.real
         dims = list(g.interior_shape)
         dims[2 - ax] += 1
+        offset = list(g.halos)
+        if count is not None:
+            dims[2 - ax] = count
+            offset[ax] += first
         wp.launch(self.ks.compute_face_flux[ax], dim=tuple(dims), device=self.device,  # one kernel per axis
-                  inputs=[self.w, self.mat, self.slope_weights[ax], *g.halos, self.limiter, self.riemann,
+                  inputs=[self.w, self.mat, self.slope_weights[ax], *offset, self.limiter, self.riemann,
                           self.low_mach, real(self.thinc_beta)],
                   outputs=[out])
 
-    def _split_stage(self, q0, q1, out, t: float, a: float, b: float, dt: float, clock: bool = False) -> None:
-        """out = stage of q1 (primitives of q1 in self.w, ghosts filled); self.w <- primitives of out (interior)."""
+    def _fluxes_around_exchange(self, axes: list, bufs: list, pending) -> None:
+        """bufs[n] = the face fluxes of axes[n]; with an exchange pending (MPI overlap), the faces whose stencil
+        (h cells each way, h = the halo) reads no ghost of an internal block side first, then
+        ``pending.finish()``, then the h rim faces next to each internal side.  Along an axis without internal
+        sides that is every face, and the stencils of one axis' faces read cells along that axis only, so the
+        ghosts of the other axes' internal sides never enter; each face is computed once, from the same cells."""
+        if pending is None:
+            for ax, buf in zip(axes, bufs):
+                self._axis_fluxes(ax, buf)
+            return
+        g, par, h = self.grid, self.par, self.grid.halo
+        rim = []
+        for ax, buf in zip(axes, bufs):
+            nface = g.cells[ax] + 1  # face f (0 .. n) separates interior cells f - 1 and f
+            lo = h if par.internal(ax, 0) else 0  # faces < h reach the low ghosts
+            hi = nface - h if par.internal(ax, 1) else nface  # faces > n - h reach the high ghosts
+            if hi > lo:
+                self._axis_fluxes(ax, buf, lo, hi - lo)
+                rim += [(ax, buf, 0, lo), (ax, buf, hi, nface - hi)]
+            else:  # a block of fewer than 2 h cells: every face reads a ghost
+                rim.append((ax, buf, 0, nface))
+        pending.finish()
+        for ax, buf, first, count in rim:
+            if count > 0:
+                self._axis_fluxes(ax, buf, first, count)
+
+    def _split_stage(self, q0, q1, out, t: float, a: float, b: float, dt: float, clock: bool = False,
+                     pending=None) -> None:
+        """out = stage of q1 (primitives of q1 in self.w, ghosts filled, or the MPI exchange ``pending``: then
+        finished once the faces that need no halo are computed); self.w <- primitives of out (interior)."""
         g, ks, dev, real = self.grid, self.ks, self.device, self.real
         if self.dim > 1 and self.split_variant == "split_lean":
-            self._lean_stage(q0, q1, out, t, a, b, dt, clock)
+            self._lean_stage(q0, q1, out, t, a, b, dt, clock, pending)
             return
         if self.dim > 1 and self.split_variant in ("split_x", "pencil"):
-            self._xflux_stage(q0, q1, out, t, a, b, dt, clock)
+            self._xflux_stage(q0, q1, out, t, a, b, dt, clock, pending)
             return
-        fl = self.face_fluxes()
+        fl = self.fluxes
+        self._fluxes_around_exchange(list(range(self.dim)), fl, pending)
         extra = self._extra_rhs(q1, t)
         fx, fy, fz = (fl + [fl[0]] * 3)[:3]
         wp.launch(ks.update_stage, dim=g.interior_shape, device=dev,
@@ -377,11 +426,12 @@ class FluidSolver:
                           real(np.finfo(self.np_real).eps), self.clock, 1 if clock else 0],
                   outputs=[out, self.counters])
 
-    def _xflux_stage(self, q0, q1, out, t: float, a: float, b: float, dt: float, clock: bool) -> None:
-        """_split_stage with only the x-face fluxes stored (update_stage_xflux), then the primitives of out."""
+    def _xflux_stage(self, q0, q1, out, t: float, a: float, b: float, dt: float, clock: bool, pending=None) -> None:
+        """_split_stage with only the x-face fluxes stored (update_stage_xflux), then the primitives of out (MPI
+        overlap: only the x faces can go before the exchange is finished; the update evaluates the others)."""
         g, ks, dev, real = self.grid, self.ks, self.device, self.real
         flux, cl = self.fluxes[0], 1 if clock else 0
-        self._axis_fluxes(0, flux)
+        self._fluxes_around_exchange([0], [flux], pending)
         extra = self._extra_rhs(q1, t)
         if self.split_variant == "pencil":
             nk, nj, ni = g.interior_shape
@@ -406,12 +456,16 @@ class FluidSolver:
         wp.launch(ks.compute_primitives, dim=g.interior_shape, device=dev,
                   inputs=[out, self.mat, *g.halos, self.clock, cl], outputs=[self.w])
 
-    def _lean_stage(self, q0, q1, out, t: float, a: float, b: float, dt: float, clock: bool) -> None:
-        """_split_stage with one face-flux buffer: axes 0 .. D-2 summed into self.acc, the last axis in the update."""
+    def _lean_stage(self, q0, q1, out, t: float, a: float, b: float, dt: float, clock: bool, pending=None) -> None:
+        """_split_stage with one face-flux buffer: axes 0 .. D-2 summed into self.acc, the last axis in the update
+        (MPI overlap: the x faces before the exchange is finished; the buffer is reused by the next axis)."""
         g, ks, dev, real = self.grid, self.ks, self.device, self.real
         flux, acc, cl = self.fluxes[0], self.acc, 1 if clock else 0
         for ax in range(self.dim - 1):
-            self._axis_fluxes(ax, flux)
+            if ax == 0:
+                self._fluxes_around_exchange([0], [flux], pending)
+            else:
+                self._axis_fluxes(ax, flux)
             wp.launch(ks.accumulate_axis, dim=g.interior_shape, device=dev,
                       inputs=[self.w, flux, self.faces[ax], ax, 1 if ax == 0 else 0, self.axisymmetric, *g.halos,
                               self.clock, cl],
@@ -450,11 +504,13 @@ class FluidSolver:
                                   1 if clock else 0],
                           outputs=[out, self.counters])
             else:
+                # MPI with halo_overlap: the exchange is only started here and finished inside the stage
+                overlap = self.halo_overlap
                 if s == 0:
-                    self.update_primitives(prev, t0, clock, 0.0)
+                    pending = self.update_primitives(prev, t0, clock, 0.0, defer=overlap)
                 else:
-                    self.boundaries.fill(self.w, t0 + c * dt, clock, c)
-                self._split_stage(state_in.q, prev, out, t0 + c * dt, a, b, dt, clock)
+                    pending = self.boundaries.fill(self.w, t0 + c * dt, clock, c, defer=overlap)
+                self._split_stage(state_in.q, prev, out, t0 + c * dt, a, b, dt, clock, pending)
             prev = out
         if not clock:
             state_out.t = t0 + dt

@@ -15,6 +15,7 @@ is bitwise equal to the one-rank run.
 from __future__ import annotations
 
 import functools
+import itertools
 import os
 from dataclasses import dataclass, field
 
@@ -249,10 +250,12 @@ class HaloExchange:
     """Fills the ghost layers of a padded 4D field (v, k, j, i) at the internal sides of a block from the
     neighbours' interior cells, one axis after the other over the whole padded transverse extent (so edge
     and corner ghosts come out right as well).  Host staging: packed on the device, sent as NumPy buffers
-    (on the CPU the Warp buffers are the NumPy arrays, no copy)."""
+    (on the CPU the Warp buffers are the NumPy arrays, no copy).  ``fill`` blocks; ``start`` posts every message
+    at once (faces, edges and corners to their own ranks, _direction_plan) and returns a PendingHalo whose
+    ``finish()`` waits and unpacks: the same ghost values, bitwise."""
 
     def __init__(self, dec: Decomposition, block: Grid, nvar: int, real, device: str):
-        self.dec, self.g, self.device = dec, block, device
+        self.dec, self.g, self.device, self.nvar, self.real = dec, block, device, nvar, real
         self.k = halo_kernels_for(real)
         self.np_real = np.float64 if real is wp.float64 else np.float32
         self.plan = []  # per axis: (axis, boxes) with send/recv boxes for both directions
@@ -303,6 +306,123 @@ class HaloExchange:
                     bufs[1].assign(host[1])
                     self._unpack(bufs[1], recv_box, w)
 
+    # ------------------------------------------------------------ overlapped
+    def _direction_plan(self):
+        """The messages of the nonblocking exchange (start / PendingHalo.finish), built on first use.
+
+        The blocking ``fill`` sends each axis' slabs over the whole padded transverse extent, one axis after the
+        other, so that edge and corner ghosts arrive through two or three hops.  That chain cannot be posted at
+        once, so the nonblocking exchange sends each edge and corner directly: one message per direction d in
+        {-1, 0, 1}^D (d != 0) whose non-zero entries all point at internal sides, from the rank at coords + d.
+        Along the axes where d_a != 0 the box is the h ghost layers on that side; along the others it spans the
+        interior plus the ghosts of the physical sides (never those of an internal side: another direction's
+        message brings those).  Traced through the blocking chain, every ghost cell ends up holding the cell of
+        the rank at coords + d_I (d_I: its directions toward internal sides) that this box names, and that cell
+        is interior or a physical ghost there, filled before the exchange starts; so the boxes partition the
+        ghosts that face another block, every message can be packed and posted at once, and w ends bitwise as
+        the blocking fill leaves it (tests/test_mpi.py::test_overlapped_halo_equals_blocking checks the whole
+        padded array, corners included; the viscous halo gradients read edge ghosts)."""
+        if getattr(self, "_dirs", None) is not None:
+            return self._dirs
+        dec, g, h = self.dec, self.g, self.g.halo
+        ext = g.extent
+        dirs = []
+        for d in itertools.product((-1, 0, 1), repeat=g.dim):
+            if not any(d) or any(d[a] and not dec.internal(a, 0 if d[a] < 0 else 1) for a in range(g.dim)):
+                continue
+            recv_st, send_st, size = [0, 0, 0], [0, 0, 0], list(ext)
+            for a in range(g.dim):
+                n = g.cells[a]
+                if d[a] < 0:
+                    recv_st[a], send_st[a], size[a] = 0, h, h
+                elif d[a] > 0:
+                    recv_st[a], send_st[a], size[a] = n + h, n, h
+                else:
+                    lo = h if dec.internal(a, 0) else 0
+                    hi = n + h if dec.internal(a, 1) else n + 2 * h
+                    recv_st[a] = send_st[a] = lo
+                    size[a] = hi - lo
+            coords = [dec.coords[a] + d[a] for a in range(g.dim)]
+            partner = dec.comm.Get_cart_rank(coords)  # periodic axes wrap; others are in range (internal sides)
+            # the tag names the direction as its receiver sees it: mine is d; what I send the partner arrives from -d
+            recv_tag = 200 + _direction_code(d)
+            send_tag = 200 + _direction_code(tuple(-x for x in d))
+            shape = (self.nvar, size[2], size[1], size[0])
+            dirs.append(_Direction(partner, recv_tag, send_tag, (tuple(recv_st), tuple(size)),
+                                   (tuple(send_st), tuple(size)), *self._buffers(shape)))
+        self._dirs = dirs
+        return dirs
+
+    def _buffers(self, shape):
+        """(device send, device receive, host send, host receive) buffers of one message: on the CPU the host
+        buffers are the device arrays' NumPy views; on CUDA pinned host arrays, so that the copies are async."""
+        dev_send = wp.zeros(shape, dtype=self.real, device=self.device)
+        dev_recv = wp.zeros(shape, dtype=self.real, device=self.device)
+        if not wp.get_device(self.device).is_cuda:
+            return dev_send, dev_recv, dev_send, dev_recv
+        host = [wp.zeros(shape, dtype=self.real, device="cpu", pinned=True) for _ in range(2)]
+        return dev_send, dev_recv, host[0], host[1]
+
+    def start(self, w) -> "PendingHalo":
+        """Begin the exchange of ``w``'s ghosts at the internal sides (every rank must call it, same order): pack
+        every message on the device, copy the buffers to the host, post the receives and sends, and return at
+        once; ``finish()`` of the returned handle waits and unpacks.  Until then the ghosts behind internal
+        sides hold their old values, and nothing may write the cells that are sent (interior slabs, physical
+        ghosts).  On CUDA the device work launched before finish() runs while the messages travel."""
+        dirs = self._direction_plan()
+        if not dirs:
+            return PendingHalo(self, w, [])
+        for m in dirs:
+            self._pack(w, m.send_box, m.dev_send)
+        cuda = wp.get_device(self.device).is_cuda
+        if cuda:
+            for m in dirs:
+                wp.copy(m.host_send, m.dev_send)
+            wp.synchronize_device(self.device)  # the packed buffers are on the host before they are sent
+        comm = self.dec.comm
+        reqs = [comm.Irecv(m.host_recv.numpy(), source=m.partner, tag=m.recv_tag) for m in dirs]
+        reqs += [comm.Isend(m.host_send.numpy(), dest=m.partner, tag=m.send_tag) for m in dirs]
+        return PendingHalo(self, w, reqs)
+
+
+def _direction_code(d: tuple[int, ...]) -> int:
+    """A direction in {-1, 0, 1}^D as a number in [0, 27) (the message tag's offset)."""
+    return sum((x + 1) * 3 ** a for a, x in enumerate(d))
+
+
+@dataclass
+class _Direction:
+    """One message of the overlapped exchange: the partner rank, tags, boxes ((start), (size) per x, y, z)."""
+
+    partner: int
+    recv_tag: int
+    send_tag: int
+    recv_box: tuple
+    send_box: tuple
+    dev_send: object
+    dev_recv: object
+    host_send: object
+    host_recv: object
+
+
+class PendingHalo:
+    """An exchange started by HaloExchange.start: ``finish()`` waits for every message and unpacks them in the
+    plan's fixed order (the boxes are disjoint, so the order only keeps the launches reproducible)."""
+
+    def __init__(self, ex: HaloExchange, w, requests: list):
+        self.ex, self.w, self.requests, self.done = ex, w, requests, not requests
+
+    def finish(self) -> None:
+        if self.done:
+            return
+        _mpi().Request.Waitall(self.requests)
+        ex, cuda = self.ex, wp.get_device(self.ex.device).is_cuda
+        for m in ex._direction_plan():
+            if cuda:
+                wp.copy(m.dev_recv, m.host_recv)  # pinned -> device, in stream order before the unpack
+            ex._unpack(m.dev_recv, m.recv_box, self.w)
+        self.done = True
+
 
 def fill_interior_blocks(dec: Decomposition, parts: list[tuple[tuple, tuple, np.ndarray]]) -> np.ndarray:
     """This rank's interior (..., k, j, i) assembled from pieces (lo, hi, array) of any decomposition that
@@ -342,5 +462,5 @@ def whole_from_pieces(grid: Grid, pieces: list[dict], dtype) -> np.ndarray:
     return pad
 
 
-__all__ = ["whole_from_pieces", "BlockGrid", "Decomposition", "HaloExchange", "ParallelError", "choose_dims", "fill_interior_blocks",
+__all__ = ["whole_from_pieces", "BlockGrid", "Decomposition", "HaloExchange", "ParallelError", "PendingHalo", "choose_dims", "fill_interior_blocks",
            "launched_size", "rank", "size", "split_cells", "world"]
