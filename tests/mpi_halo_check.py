@@ -1,4 +1,5 @@
-"""Run under mpiexec by tests/test_mpi.py (exit code 0: every check held).
+"""Run under mpiexec by tests/test_mpi.py (exit code 0: every check held); ``mpi_halo_check.py cuda``: the same
+checks on CUDA ranks (tools/mpi_overlap_gpu.sh).
 
 1. The overlapped halo exchange (HaloExchange.start / finish) leaves the whole padded array, edge and corner
    ghosts included, bitwise as the blocking per-axis fill does, on several grids and decompositions (uneven
@@ -34,21 +35,21 @@ CONFIGS = [  # (cells per axis, periodic per axis)
 ]
 
 
-def main() -> int:
+def main(device: str = "cpu") -> int:
     wp.config.quiet = True
     wp.init()
     comm = MPI.COMM_WORLD
     geometry = {1: "1d", 2: "2d_planar", 3: "3d"}
     bad = 0
     for cells, periodic in CONFIGS:
-        grid = Grid(tuple(np.linspace(0.0, 1.0, n + 1) for n in cells), geometry[len(cells)], 2, "cpu")
+        grid = Grid(tuple(np.linspace(0.0, 1.0, n + 1) for n in cells), geometry[len(cells)], 2, device)
         dec = Decomposition.create(grid, periodic, comm=comm)
         block = dec.block_grid()
-        ex = HaloExchange(dec, block, 3, wp.float64, "cpu")
+        ex = HaloExchange(dec, block, 3, wp.float64, device)
         rng = np.random.default_rng(1000 + dec.rank)
         start = rng.standard_normal((3,) + block.array_shape)
-        blocking = wp.array(start, dtype=wp.float64, device="cpu")
-        overlapped = wp.array(start, dtype=wp.float64, device="cpu")
+        blocking = wp.array(start, dtype=wp.float64, device=device)
+        overlapped = wp.array(start, dtype=wp.float64, device=device)
         ex.fill(blocking)
         pending = ex.start(overlapped)
         pending.finish()
@@ -61,11 +62,11 @@ def main() -> int:
                   f"{'equal' if ok else 'DIFFERENT'}, ghosts written {bool(wrote)}, {len(ex._direction_plan())} "
                   f"messages on rank 0")
         bad += (not ok) or (not wrote)
-    bad += check_solver_steps(comm)
+    bad += check_solver_steps(comm, device)
     return 1 if bad else 0
 
 
-def check_solver_steps(comm, steps: int = 3) -> int:
+def check_solver_steps(comm, device: str, steps: int = 3) -> int:
     """Failures of the overlapped fluid steps against the blocking ones (see the module docstring, 2)."""
     finished = [0]
     plain_finish = PendingHalo.finish
@@ -78,7 +79,7 @@ def check_solver_steps(comm, steps: int = 3) -> int:
     bad = 0
     for name, sets, paths in SOLVER_CASES:
         case = cases.build(name, sets)
-        sv = FluidSolver(case.fluid, precision=case.precision.value, driving=case.driving, device="cpu")
+        sv = FluidSolver(case.fluid, precision=case.precision.value, driving=case.driving, device=device)
         if not sv.halo_overlap:  # the default under MPI
             print(f"{name}: halo_overlap is off by default on {comm.size} ranks")
             bad += 1
@@ -109,4 +110,4 @@ def check_solver_steps(comm, steps: int = 3) -> int:
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(main(*sys.argv[1:2]))

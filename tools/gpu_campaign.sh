@@ -2,7 +2,7 @@
 # One device call's campaign of named steps within a time budget (run ON the GPU machine after
 # `. .gpu/install-on-device`).  Each step logs to $OUT/<name>.log (rc and seconds printed); a step is
 # skipped when less than its own limit + 5 s of BUDGET is left.  Usage:
-#   BUDGET=570 bash tools/gpu_campaign.sh A      (A .. Z: see the case block below)
+#   BUDGET=570 bash tools/gpu_campaign.sh A      (A .. Z, MO ...: see the case block below)
 set -u
 OUT=${OUT:-/tmp/gpucav-out}; mkdir -p "$OUT"
 export PYTHONUNBUFFERED=1
@@ -136,6 +136,12 @@ L)  # the cleaning_demo device-vs-host exchange test (cut at 200 s in F), MPI on
   TAIL=10 step par_exchange 330 $PT tests/test_exchange.py
   [[ -d .gpu/mpi ]] || { mkdir -p .gpu; ln -sfn /tmp/gpucav-mpi .gpu/mpi; }
   TAIL=16 step mpi_gpu 120 bash tools/mpi_nuclei_gpu.sh
+  ;;
+MO)  # issue 19, after ba6e9d9 (~150 s): the overlapped MPI halo exchange (fluid.halo_overlap) on one GPU, 2 ranks:
+     # the exchange / solver equality check on CUDA ranks, the 3D octant 1 rank vs 2 ranks overlap on / off, the
+     # blocking-vs-overlapped step times (tools/mpi_overlap_gpu.sh; carry .gpu/mpi as for C / L)
+  [[ -d .gpu/mpi ]] || { mkdir -p .gpu; ln -sfn /tmp/gpucav-mpi .gpu/mpi; }
+  TAIL=40 step mpi_overlap_gpu 280 bash tools/mpi_overlap_gpu.sh
   ;;
 D)  # long validation runs (issues 13, 14, 17); each keeps its summary under /tmp/runs
   TAIL=10 step fig07_study 280 python3 tools/fig07_grid_study.py --cells 128 256 --device cuda --state tests/data/fig07_bem_handoff_nodes.npz --out /tmp/runs/fig07_study
