@@ -5,8 +5,9 @@ checks on CUDA ranks (tools/mpi_overlap_gpu.sh).
    ghosts included, bitwise as the blocking per-axis fill does, on several grids and decompositions (uneven
    blocks, periodic axes, 1D .. 3D).  Every cell starts random, ghosts too, so that a ghost the overlapped path
    missed or took from the wrong rank shows as a difference.
-2. FluidSolver steps of sod and the 3D octant collapse with fluid.halo_overlap on (every split path) and off
-   end in the same state and primitives, bitwise, and the overlapped steps did go through start / finish."""
+2. FluidSolver steps of sod and the 3D octant collapse (inviscid on every split path, viscous on two) with
+   fluid.halo_overlap on end in the state and primitives of the same path with it off, bitwise, and the
+   overlapped steps did go through start / finish."""
 import sys
 
 import numpy as np
@@ -22,6 +23,10 @@ SOLVER_CASES = [  # (case, --set overrides, split paths to try with the overlap)
     ("sod", {"fluid.axes.0.cells": "32"}, ("split",)),
     ("rayleigh_collapse_compressible_3d", {f"fluid.axes.{a}.cells": "12" for a in range(3)},
      ("split", "split_lean", "split_x", "pencil")),
+    # viscous: the inner cells' velocity gradients also go before the exchange is finished
+    ("rayleigh_collapse_compressible_3d", {**{f"fluid.axes.{a}.cells": "12" for a in range(3)},
+                                           "fluid.viscous": "true", "fluid.materials.0.viscosity": "0.5",
+                                           "fluid.materials.1.viscosity": "0.05"}, ("split", "split_x")),
 ]
 
 CONFIGS = [  # (cells per axis, periodic per axis)
@@ -84,25 +89,27 @@ def check_solver_steps(comm, device: str, steps: int = 3) -> int:
             print(f"{name}: halo_overlap is off by default on {comm.size} ranks")
             bad += 1
         start = sv.initial_state()
+        memory = sv.boundaries.memory_state()  # the radiation far field's memory: every run starts from it
         dt = 0.5 * sv.max_dt(case.time.cfl)
         results = {}
         for path in paths:
             sv.set_path(path)
             for overlap in (False, True):
                 sv.halo_overlap = overlap
+                sv.boundaries.load_memory(memory)
                 finished[0] = 0
                 st, other = start.clone(), sv.new_state()
                 for _ in range(steps):
                     sv.step(st, other, dt)
                     st, other = other, st
                 results[(path, overlap)] = (st.q.numpy().copy(), sv.w.numpy().copy(), finished[0])
-        ref_q, ref_w, ref_n = results[(paths[0], False)]
         for (path, overlap), (q, w, n) in results.items():
+            ref_q, ref_w, _n = results[(path, False)]  # (the paths agree bitwise inviscid only)
             same = np.array_equal(q, ref_q) and np.array_equal(w, ref_w)
             went = n == (len(sv.rk) * steps if overlap else 0)  # one pending exchange a stage when overlapped
             ok = comm.allreduce(int(same and went), op=MPI.MIN)
             if comm.rank == 0:
-                print(f"{name} {path} overlap={overlap}: {'equal' if ok else 'DIFFERENT'} to {paths[0]} blocking "
+                print(f"{name}{' viscous' if sv.viscous else ''} {path} overlap={overlap}: {'equal' if ok else 'DIFFERENT'} to {path} blocking "
                       f"({n} finish calls on rank 0)")
             bad += not ok
     PendingHalo.finish = plain_finish

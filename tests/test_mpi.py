@@ -145,7 +145,7 @@ def test_overlapped_halo_equals_blocking(ranks):
     res = subprocess.run(cmd, env={**os.environ, **ENV}, capture_output=True, text=True, timeout=240)
     assert res.returncode == 0, f"{res.stdout[-3000:]}\n{res.stderr[-3000:]}"
     lines = [x for x in res.stdout.splitlines() if ": equal" in x]
-    assert len(lines) == 7 + 2 + 8 and "DIFFERENT" not in res.stdout, res.stdout
+    assert len(lines) == 7 + 2 + 8 + 4 and "DIFFERENT" not in res.stdout, res.stdout
 
 
 def test_rayleigh_3d_two_ranks_blocking_and_overlapped(tmp_path, r3d_one):

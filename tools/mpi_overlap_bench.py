@@ -69,6 +69,7 @@ def main() -> int:
     comm = sv.par.comm
     clock = ExchangeClock()
     start = sv.initial_state()
+    memory = sv.boundaries.memory_state()  # a radiation far field's memory: every run starts from it
     dt = sv.max_dt(case.time.cfl)
     times = {False: [], True: []}
     inside = {False: [], True: []}
@@ -76,6 +77,7 @@ def main() -> int:
     for _ in range(max(1, a.repeat) + 1):  # the first round warms up (compiles, first touch); not timed
         for overlap in (False, True):
             sv.halo_overlap = overlap
+            sv.boundaries.load_memory(memory)
             st, other = start.clone(), sv.new_state()
             wp.synchronize_device(a.device)
             comm.Barrier()

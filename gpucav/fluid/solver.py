@@ -301,8 +301,10 @@ class FluidSolver:
                   inputs=[q, self.mat, *g.halos, self.clock, 1 if clock else 0], outputs=[self.w])
         return self.boundaries.fill(self.w, t, clock, stage_c, defer=defer)
 
-    def _extra_rhs(self, q, t: float) -> bool:
-        """self.rhs = viscous stresses + external sources of q (primitives in self.w); False when there are none."""
+    def _extra_rhs(self, q, t: float, inner_gradients_done: bool = False) -> bool:
+        """self.rhs = viscous stresses + external sources of q (primitives in self.w); False when there are none.
+        ``inner_gradients_done``: the viscous cell gradients away from internal block sides are in place already
+        (launched while the MPI exchange travelled, _fluxes_around_exchange)."""
         if not self.viscous and self.source is None:
             return False
         g, k, dev = self.grid, self.k, self.device
@@ -324,22 +326,27 @@ class FluidSolver:
             # the cells' velocity gradients once (and the ghosts' behind MPI-internal sides), then every axis's
             # stress divergence in one launch from them (until 2026-12-25 one launch per axis recomputed both
             # cells' gradients on each face: the same operations in the same order, bitwise the same on the CPU)
-            self.viscous_rhs(self.rhs)
+            self.viscous_rhs(self.rhs, inner_done=inner_gradients_done)
         if self.source is not None:
             self.source(self, q, self.w, t, self.rhs)
         return True
 
-    def viscous_rhs(self, rhs, kv=None) -> None:
+    def viscous_rhs(self, rhs, kv=None, inner_done: bool = False) -> None:
         """rhs += the viscous stress divergence of the primitives in self.w (ghosts filled); ``kv``: another
-        build of kernels/fluid/viscous.py with the same arguments (tools/visc_kernel_bench.py's variants)."""
+        build of kernels/fluid/viscous.py with the same arguments (tools/visc_kernel_bench.py's variants);
+        ``inner_done``: viscous_gradient_boxes' inner box has its gradients already, only the rims are launched."""
         kv = self.kv if kv is None else kv
         g, dev = self.grid, self.device
         sy, sz, plane, w, grad, flat_rhs = self._visc_flat()
         if rhs is not self.rhs:
             flat_rhs = rhs.flatten()
         geo = (*self.faces, *g.halos)
-        wp.launch(kv.viscous_cell_gradients, dim=g.interior_shape, device=dev,
-                  inputs=[w, *geo, sy, sz, plane], outputs=[grad])
+        if inner_done:
+            for box in self.viscous_gradient_boxes()[1]:
+                self._cell_gradients(kv, box)
+        else:
+            wp.launch(kv.viscous_cell_gradients, dim=g.interior_shape, device=dev,
+                      inputs=[w, *geo, sy, sz, plane], outputs=[grad])
         for a in range(g.dim):
             for side in (0, 1):
                 if (self.open_sides >> (2 * a + side)) & 1 and not (self.wrap_sides >> (2 * a + side)) & 1:
@@ -353,6 +360,38 @@ class FluidSolver:
                   inputs=[w, self.visc, grad, self.axisymmetric, *cells, self.open_sides, self.wrap_sides, *geo,
                           sy, sz, plane],
                   outputs=[flat_rhs])
+
+    def viscous_gradient_boxes(self) -> tuple:
+        """(inner, rims) boxes of interior cells ((first x, y, z), (count x, y, z)) for the viscous cell gradients
+        around an MPI exchange: the central differences reach one cell each way, so the inner box (one cell off
+        every internal block side) reads no ghost of one and can go before the exchange is finished; the rims
+        are the one-cell slabs along internal sides over the whole transverse interior (the slabs of two axes
+        share their edge cells, computed twice after the exchange from the same values)."""
+        g, par = self.grid, self.par
+        n = (tuple(g.cells) + (1, 1, 1))[:3]
+        first, count, rims = [0, 0, 0], list(n), []
+        for a in range(g.dim):
+            low, high = par.internal(a, 0), par.internal(a, 1)
+            first[a] = 1 if low else 0
+            count[a] = max(0, n[a] - first[a] - (1 if high else 0))
+            for on, start in ((low, 0), (high, n[a] - 1)):
+                if on:
+                    st, ct = [0, 0, 0], list(n)
+                    st[a], ct[a] = start, 1
+                    rims.append((tuple(st), tuple(ct)))
+        return (tuple(first), tuple(count)), rims
+
+    def _cell_gradients(self, kv, box) -> None:
+        """viscous_cell_gradients over a box of interior cells (its halo arguments are only the launch's index
+        offset, so a shifted offset and a smaller launch compute exactly those cells' gradients)."""
+        (fx, fy, fz), (cx, cy, cz) = box
+        if cx * cy * cz == 0:
+            return
+        g = self.grid
+        sy, sz, plane, w, grad, _rhs = self._visc_flat()
+        hx, hy, hz = g.halos
+        wp.launch(kv.viscous_cell_gradients, dim=(cz, cy, cx), device=self.device,
+                  inputs=[w, *self.faces, hx + fx, hy + fy, hz + fz, sy, sz, plane], outputs=[grad])
 
     def face_fluxes(self) -> list:
         """self.fluxes[axis] = face fluxes and face velocities of the primitives in self.w (ghosts filled)."""
@@ -377,16 +416,18 @@ class FluidSolver:
                           self.low_mach, real(self.thinc_beta)],
                   outputs=[out])
 
-    def _fluxes_around_exchange(self, axes: list, bufs: list, pending) -> None:
+    def _fluxes_around_exchange(self, axes: list, bufs: list, pending) -> bool:
         """bufs[n] = the face fluxes of axes[n]; with an exchange pending (MPI overlap), the faces whose stencil
         (h cells each way, h = the halo) reads no ghost of an internal block side first, then
         ``pending.finish()``, then the h rim faces next to each internal side.  Along an axis without internal
         sides that is every face, and the stencils of one axis' faces read cells along that axis only, so the
-        ghosts of the other axes' internal sides never enter; each face is computed once, from the same cells."""
+        ghosts of the other axes' internal sides never enter; each face is computed once, from the same cells.
+        Viscous: the inner box's cell gradients go before the finish too (returns True: _extra_rhs then
+        launches only the rims)."""
         if pending is None:
             for ax, buf in zip(axes, bufs):
                 self._axis_fluxes(ax, buf)
-            return
+            return False
         g, par, h = self.grid, self.par, self.grid.halo
         rim = []
         for ax, buf in zip(axes, bufs):
@@ -398,10 +439,13 @@ class FluidSolver:
                 rim += [(ax, buf, 0, lo), (ax, buf, hi, nface - hi)]
             else:  # a block of fewer than 2 h cells: every face reads a ghost
                 rim.append((ax, buf, 0, nface))
+        if self.viscous:
+            self._cell_gradients(self.kv, self.viscous_gradient_boxes()[0])
         pending.finish()
         for ax, buf, first, count in rim:
             if count > 0:
                 self._axis_fluxes(ax, buf, first, count)
+        return self.viscous
 
     def _split_stage(self, q0, q1, out, t: float, a: float, b: float, dt: float, clock: bool = False,
                      pending=None) -> None:
@@ -415,8 +459,8 @@ class FluidSolver:
             self._xflux_stage(q0, q1, out, t, a, b, dt, clock, pending)
             return
         fl = self.fluxes
-        self._fluxes_around_exchange(list(range(self.dim)), fl, pending)
-        extra = self._extra_rhs(q1, t)
+        inner = self._fluxes_around_exchange(list(range(self.dim)), fl, pending)
+        extra = self._extra_rhs(q1, t, inner)
         fx, fy, fz = (fl + [fl[0]] * 3)[:3]
         wp.launch(ks.update_stage, dim=g.interior_shape, device=dev,
                   inputs=[self.w, fx, fy, fz, q0, q1, self.rhs if extra else fx,
@@ -431,8 +475,8 @@ class FluidSolver:
         overlap: only the x faces can go before the exchange is finished; the update evaluates the others)."""
         g, ks, dev, real = self.grid, self.ks, self.device, self.real
         flux, cl = self.fluxes[0], 1 if clock else 0
-        self._fluxes_around_exchange([0], [flux], pending)
-        extra = self._extra_rhs(q1, t)
+        inner = self._fluxes_around_exchange([0], [flux], pending)
+        extra = self._extra_rhs(q1, t, inner)
         if self.split_variant == "pencil":
             nk, nj, ni = g.interior_shape
             last = nk if self.dim == 3 else nj
@@ -461,9 +505,10 @@ class FluidSolver:
         (MPI overlap: the x faces before the exchange is finished; the buffer is reused by the next axis)."""
         g, ks, dev, real = self.grid, self.ks, self.device, self.real
         flux, acc, cl = self.fluxes[0], self.acc, 1 if clock else 0
+        inner = False
         for ax in range(self.dim - 1):
             if ax == 0:
-                self._fluxes_around_exchange([0], [flux], pending)
+                inner = self._fluxes_around_exchange([0], [flux], pending)
             else:
                 self._axis_fluxes(ax, flux)
             wp.launch(ks.accumulate_axis, dim=g.interior_shape, device=dev,
@@ -472,7 +517,7 @@ class FluidSolver:
                       outputs=[acc])
         last = self.dim - 1
         self._axis_fluxes(last, flux)
-        extra = self._extra_rhs(q1, t)
+        extra = self._extra_rhs(q1, t, inner)
         wp.launch(ks.update_stage_lean, dim=g.interior_shape, device=dev,
                   inputs=[self.w, flux, last, acc, q0, q1, self.rhs if extra else flux, 1 if extra else 0, self.mat,
                           self.faces[last], self.axisymmetric, *g.halos, real(a), real(b), real(dt),
