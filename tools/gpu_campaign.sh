@@ -137,7 +137,7 @@ L)  # the cleaning_demo device-vs-host exchange test (cut at 200 s in F), MPI on
   [[ -d .gpu/mpi ]] || { mkdir -p .gpu; ln -sfn /tmp/gpucav-mpi .gpu/mpi; }
   TAIL=16 step mpi_gpu 120 bash tools/mpi_nuclei_gpu.sh
   ;;
-MO)  # issue 19, after ba6e9d9 (~150 s): the overlapped MPI halo exchange (fluid.halo_overlap) on one GPU, 2 ranks:
+MO)  # issue 19, after ba6e9d9 + 2f6c403 (~150 s): the overlapped MPI halo exchange (fluid.halo_overlap) on one GPU, 2 ranks:
      # the exchange / solver equality check on CUDA ranks, the 3D octant 1 rank vs 2 ranks overlap on / off, the
      # blocking-vs-overlapped step times (tools/mpi_overlap_gpu.sh; carry .gpu/mpi as for C / L)
   [[ -d .gpu/mpi ]] || { mkdir -p .gpu; ln -sfn /tmp/gpucav-mpi .gpu/mpi; }

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The overlapped MPI halo exchange on one GPU (issue 19, fluid.halo_overlap, ba6e9d9; CPU-verified only until this
+# The overlapped MPI halo exchange on one GPU (issue 19, fluid.halo_overlap, ba6e9d9 + 2f6c403; CPU-verified until this
 # runs): 2 ranks sharing the card.  (1) tests/mpi_halo_check.py on CUDA ranks: the nonblocking exchange (pinned
 # host buffers, async copies) leaves every padded cell as the blocking fill does, and solver steps with the
 # overlap equal those without on every split path; (2) the 3D octant collapse on 1 rank and on 2 ranks with the
