@@ -197,6 +197,7 @@ class Boundaries:
         V as it is.  Start a new trajectory (restart, hand-off) with reset_memory or load_memory."""
         sv = self.solver
         g, k = sv.grid, sv.k
+        run = sv.launches.launch  # recorded launches, one per side and kernel (kernels/launch.py LaunchCache)
         pinf = sv.real(p_inf(self.driving, t))
         if self.ff_memory:
             last = self.memory_time
@@ -205,15 +206,16 @@ class Boundaries:
             for ax, s, name, _kind, _code in self.sides:
                 if name in self.ff_memory:
                     off = self.p_offset.get(name)
-                    wp.launch(k.advance_far_field, dim=self.transverse_shape(ax), device=sv.device,
-                              inputs=[sv.mat, sv.nmat, g.dim, ax, s, g.halo, g.cells[ax], *g.halos, pinf,
-                                      sv.real(dt_mem), 1 if store else 0, sv.real(self.geom), *self.origin,
-                                      *sv.faces, *sv.centers, w, 0 if off is None else 1,
-                                      self._unused if off is None else off, sv.clock, 1 if clock else 0,
-                                      float(stage_c)],
-                              outputs=[self.ff_memory[name], self.ff_rate[name]])
+                    run(("advance_far_field", name), k.advance_far_field, self.transverse_shape(ax),
+                        device=sv.device,
+                        inputs=[sv.mat, sv.nmat, g.dim, ax, s, g.halo, g.cells[ax], *g.halos, pinf,
+                                sv.real(dt_mem), 1 if store else 0, sv.real(self.geom), *self.origin,
+                                *sv.faces, *sv.centers, w, 0 if off is None else 1,
+                                self._unused if off is None else off, sv.clock, 1 if clock else 0,
+                                float(stage_c)],
+                        outputs=[self.ff_memory[name], self.ff_rate[name]])
             if clock:  # the memory time lives in the clock (MEM_T) during a device-clock run
-                wp.launch(k.clock_memory_time, dim=1, device=sv.device, inputs=[sv.clock, float(stage_c)])
+                run("clock_memory_time", k.clock_memory_time, 1, device=sv.device, inputs=[sv.clock, float(stage_c)])
             elif store:
                 self.memory_time = t
         geom = sv.real(self.geom)
@@ -225,27 +227,28 @@ class Boundaries:
                 ramp = self.nozzle_ramp
                 speed = self.inflow_speed if ramp <= 0 or t >= ramp else \
                     sv.real(float(self.inflow_speed) * math.sin(0.5 * math.pi * max(t, 0.0) / ramp) ** 2)
-                wp.launch(kj.fill_nozzle_halo, dim=tuple(dims), device=sv.device,
-                          inputs=[sv.nmat, g.dim, ax, s, g.halo, g.cells[ax], *g.halos, self.inflow,
-                                  self.inflow_speed if clock else speed, self.profile, self.radius,
-                                  self.nozzle_theta, *self.nozzle_center, self.nozzle_strain, sv.real(t),
-                                  *self.nozzle_long, self.nozzle_az, self.nozzle_nmodes, self.nozzle_modes,
-                                  *sv.centers, sv.clock, 1 if clock else 0, float(stage_c), float(ramp)],
-                          outputs=[w])
+                run(("fill_nozzle_halo", name), kj.fill_nozzle_halo, tuple(dims), device=sv.device,
+                    inputs=[sv.nmat, g.dim, ax, s, g.halo, g.cells[ax], *g.halos, self.inflow,
+                            self.inflow_speed if clock else speed, self.profile, self.radius,
+                            self.nozzle_theta, *self.nozzle_center, self.nozzle_strain, sv.real(t),
+                            *self.nozzle_long, self.nozzle_az, self.nozzle_nmodes, self.nozzle_modes,
+                            *sv.centers, sv.clock, 1 if clock else 0, float(stage_c), float(ramp)],
+                    outputs=[w])
                 continue
             off = self.p_offset.get(name)
-            wp.launch(k.fill_halo, dim=tuple(dims), device=sv.device,
-                      inputs=[sv.mat, sv.nmat, g.dim, ax, s, code, g.halo, g.cells[ax], *g.halos, pinf,
-                              self.inflow, self.inflow_speed, self.profile, self.radius,
-                              *sv.centers, self.wall_v[name], *sv.faces, geom, *self.origin,
-                              self.ff_memory.get(name, self._unused), 0 if off is None else 1,
-                              self._unused if off is None else off, *self.slide[name]],
-                      outputs=[w])
+            run(("fill_halo", name), k.fill_halo, tuple(dims), device=sv.device,
+                inputs=[sv.mat, sv.nmat, g.dim, ax, s, code, g.halo, g.cells[ax], *g.halos, pinf,
+                        self.inflow, self.inflow_speed, self.profile, self.radius,
+                        *sv.centers, self.wall_v[name], *sv.faces, geom, *self.origin,
+                        self.ff_memory.get(name, self._unused), 0 if off is None else 1,
+                        self._unused if off is None else off, *self.slide[name]],
+                outputs=[w])
         if self.quadratic_no_slip:
             for ax, s, name, kind, _code in self.sides:
                 if kind == Boundary.NO_SLIP_WALL:
-                    wp.launch(self.kj.no_slip_quadratic_ghost, dim=self.transverse_shape(ax), device=sv.device,
-                              inputs=[sv.nmat, g.dim, ax, s, g.halo, g.cells[ax], *g.halos], outputs=[w])
+                    run(("no_slip_quadratic_ghost", name), self.kj.no_slip_quadratic_ghost,
+                        self.transverse_shape(ax), device=sv.device,
+                        inputs=[sv.nmat, g.dim, ax, s, g.halo, g.cells[ax], *g.halos], outputs=[w])
         if getattr(sv, "halo", None) is not None:  # MPI: the sides between blocks, after the physical ones
             if defer:
                 return sv.halo.start(w)

@@ -41,7 +41,7 @@ from .. import parallel
 from ..parallel import Decomposition, HaloExchange
 from ..kernels.fluid import kernels_for, stage_kernels_for, viscous_kernels_for
 from ..kernels.fluid.clock import BAD, BAD_DT, CFL, CLOCK_SIZE, DT, DT_MAX, MEM_T, STEPS, T, T_END, T_EVENT, TOL, VISC
-from ..kernels.launch import reduce_launch
+from ..kernels.launch import LaunchCache, reduce_launch
 from ..materials import MieGruneisen, material_table
 from .boundaries import Boundaries
 from .initial import initial_conserved, inflow_primitives
@@ -71,6 +71,8 @@ class FluidSolver:
                  precision: str = "float64", driving=None, device: str = "cpu", decomposition=None):
         self.cfg = cfg
         self.device = device
+        #: the recorded launches of the hot call sites (kernels/launch.py; GPUCAV_RECORDED_LAUNCHES=0: plain wp.launch)
+        self.launches = LaunchCache()
         self.real = wp.float64 if precision == "float64" else wp.float32
         self.np_real = np.float64 if precision == "float64" else np.float32
         #: MPI: gpucav.parallel.Decomposition of the global grid (None: one rank); self.grid is then this
@@ -287,7 +289,7 @@ class FluidSolver:
     # ------------------------------------------------------------ operators
     def relax(self, q) -> None:
         g = self.grid
-        wp.launch(self.ks.relax_pressure, dim=g.interior_shape, device=self.device,
+        self.launches.launch("relax", self.ks.relax_pressure, g.interior_shape, device=self.device,
                   inputs=[self.mat, self.real(self.cfg.alpha_min), self.cfg.relax_iterations,
                           self.real(self.relax_tolerance), self.real(np.finfo(self.np_real).eps), *g.halos],
                   outputs=[q, self.counters])
@@ -297,7 +299,7 @@ class FluidSolver:
         the ghost fill at the clock's t + stage_c dt).  ``defer``: Boundaries.fill's (MPI: returns the pending
         exchange, None otherwise)."""
         g = self.grid
-        wp.launch(self.ks.compute_primitives, dim=g.interior_shape, device=self.device,
+        self.launches.launch("primitives", self.ks.compute_primitives, g.interior_shape, device=self.device,
                   inputs=[q, self.mat, *g.halos, self.clock, 1 if clock else 0], outputs=[self.w])
         return self.boundaries.fill(self.w, t, clock, stage_c, defer=defer)
 
@@ -345,7 +347,7 @@ class FluidSolver:
             for box in self.viscous_gradient_boxes()[1]:
                 self._cell_gradients(kv, box)
         else:
-            wp.launch(kv.viscous_cell_gradients, dim=g.interior_shape, device=dev,
+            self.launches.launch("viscous_cell_gradients", kv.viscous_cell_gradients, g.interior_shape, device=dev,
                       inputs=[w, *geo, sy, sz, plane], outputs=[grad])
         for a in range(g.dim):
             for side in (0, 1):
@@ -353,10 +355,10 @@ class FluidSolver:
                     ghost = g.halos[a] - 1 if side == 0 else g.halos[a] + g.cells[a]
                     shape = list(g.interior_shape)
                     shape[2 - a] = 1
-                    wp.launch(kv.viscous_halo_gradients, dim=tuple(shape), device=dev,
+                    self.launches.launch(("viscous_halo_gradients", a, side), kv.viscous_halo_gradients, tuple(shape), device=dev,
                               inputs=[w, *self.faces, a, ghost, *g.halos, sy, sz, plane], outputs=[grad])
         cells = (tuple(g.cells) + (1, 1, 1))[:3]
-        wp.launch(kv.add_viscous_divergence, dim=g.interior_shape, device=dev,
+        self.launches.launch("add_viscous_divergence", kv.add_viscous_divergence, g.interior_shape, device=dev,
                   inputs=[w, self.visc, grad, self.axisymmetric, *cells, self.open_sides, self.wrap_sides, *geo,
                           sy, sz, plane],
                   outputs=[flat_rhs])
@@ -390,7 +392,7 @@ class FluidSolver:
         g = self.grid
         sy, sz, plane, w, grad, _rhs = self._visc_flat()
         hx, hy, hz = g.halos
-        wp.launch(kv.viscous_cell_gradients, dim=(cz, cy, cx), device=self.device,
+        self.launches.launch(("viscous_cell_gradients", box), kv.viscous_cell_gradients, (cz, cy, cx), device=self.device,
                   inputs=[w, *self.faces, hx + fx, hy + fy, hz + fz, sy, sz, plane], outputs=[grad])
 
     def face_fluxes(self) -> list:
@@ -411,7 +413,7 @@ class FluidSolver:
         if count is not None:
             dims[2 - ax] = count
             offset[ax] += first
-        wp.launch(self.ks.compute_face_flux[ax], dim=tuple(dims), device=self.device,  # one kernel per axis
+        self.launches.launch(("face_flux", ax, first, count), self.ks.compute_face_flux[ax], tuple(dims), device=self.device,  # one kernel per axis
                   inputs=[self.w, self.mat, self.slope_weights[ax], *offset, self.limiter, self.riemann,
                           self.low_mach, real(self.thinc_beta)],
                   outputs=[out])
@@ -462,7 +464,7 @@ class FluidSolver:
         inner = self._fluxes_around_exchange(list(range(self.dim)), fl, pending)
         extra = self._extra_rhs(q1, t, inner)
         fx, fy, fz = (fl + [fl[0]] * 3)[:3]
-        wp.launch(ks.update_stage, dim=g.interior_shape, device=dev,
+        self.launches.launch("update_stage", ks.update_stage, g.interior_shape, device=dev,
                   inputs=[self.w, fx, fy, fz, q0, q1, self.rhs if extra else fx,
                           self.extra_from if extra else self.nvar, self.mat,
                           *self.faces, self.axisymmetric, *g.halos, real(a), real(b), real(dt),
@@ -482,7 +484,7 @@ class FluidSolver:
             last = nk if self.dim == 3 else nj
             seg = self.pencil_segment
             dims = ((last + seg - 1) // seg, nj if self.dim == 3 else 1, ni)
-            wp.launch(ks.update_stage_pencil, dim=dims, device=dev,
+            self.launches.launch("update_stage_pencil", ks.update_stage_pencil, dims, device=dev,
                       inputs=[self.w, flux, q0, q1, self.rhs if extra else flux, 1 if extra else 0, self.mat,
                               *self.faces, self.slope_weights[1], self.slope_weights[2], self.axisymmetric, *g.halos,
                               seg, last, self.limiter, self.riemann, self.low_mach, real(self.thinc_beta), real(a),
@@ -490,14 +492,14 @@ class FluidSolver:
                               real(self.relax_tolerance), real(np.finfo(self.np_real).eps), self.clock, cl],
                       outputs=[out, self.counters])
         else:
-            wp.launch(ks.update_stage_xflux, dim=g.interior_shape, device=dev,
+            self.launches.launch("update_stage_xflux", ks.update_stage_xflux, g.interior_shape, device=dev,
                       inputs=[self.w, flux, q0, q1, self.rhs if extra else flux, 1 if extra else 0, self.mat,
                               *self.faces, self.slope_weights[1], self.slope_weights[2], self.axisymmetric, *g.halos,
                               self.limiter, self.riemann, self.low_mach, real(self.thinc_beta), real(a), real(b),
                               real(dt), real(self.cfg.alpha_min), self.cfg.relax_iterations,
                               real(self.relax_tolerance), real(np.finfo(self.np_real).eps), self.clock, cl],
                       outputs=[out, self.counters])
-        wp.launch(ks.compute_primitives, dim=g.interior_shape, device=dev,
+        self.launches.launch("primitives_xflux", ks.compute_primitives, g.interior_shape, device=dev,
                   inputs=[out, self.mat, *g.halos, self.clock, cl], outputs=[self.w])
 
     def _lean_stage(self, q0, q1, out, t: float, a: float, b: float, dt: float, clock: bool, pending=None) -> None:
@@ -511,14 +513,14 @@ class FluidSolver:
                 inner = self._fluxes_around_exchange([0], [flux], pending)
             else:
                 self._axis_fluxes(ax, flux)
-            wp.launch(ks.accumulate_axis, dim=g.interior_shape, device=dev,
+            self.launches.launch(("accumulate_axis", ax), ks.accumulate_axis, g.interior_shape, device=dev,
                       inputs=[self.w, flux, self.faces[ax], ax, 1 if ax == 0 else 0, self.axisymmetric, *g.halos,
                               self.clock, cl],
                       outputs=[acc])
         last = self.dim - 1
         self._axis_fluxes(last, flux)
         extra = self._extra_rhs(q1, t, inner)
-        wp.launch(ks.update_stage_lean, dim=g.interior_shape, device=dev,
+        self.launches.launch("update_stage_lean", ks.update_stage_lean, g.interior_shape, device=dev,
                   inputs=[self.w, flux, last, acc, q0, q1, self.rhs if extra else flux, 1 if extra else 0, self.mat,
                           self.faces[last], self.axisymmetric, *g.halos, real(a), real(b), real(dt),
                           real(self.cfg.alpha_min), self.cfg.relax_iterations, real(self.relax_tolerance),
@@ -540,7 +542,7 @@ class FluidSolver:
             out = state_out.q  # every stage into state_out (in place after the first)
             if fused:
                 self.update_primitives(prev, t0 + c * dt, clock, c)
-                wp.launch(ks.advance_stage, dim=g.interior_shape, device=dev,
+                self.launches.launch("advance_stage", ks.advance_stage, g.interior_shape, device=dev,
                           inputs=[self.w, state_in.q, prev, self.mat, *self.faces, *self.slope_weights,
                                   self.axisymmetric, *g.halos,
                                   self.limiter, self.riemann, self.low_mach, real(self.thinc_beta), real(a), real(b),
@@ -571,12 +573,12 @@ class FluidSolver:
         # one atomic max a block of cells, not one a cell (kernels/launch.py reduce_launch; bitwise the same maximum)
         dims, bd, extents = reduce_launch(g.interior_shape, self.device)
         self._rate.zero_()
-        wp.launch(self.k.max_signal_rate, dim=dims, block_dim=bd, device=self.device,
+        self.launches.launch("max_signal_rate", self.k.max_signal_rate, dims, block_dim=bd, device=self.device,
                   inputs=[self.w, self.mat, self.nmat, self.dim, *self.faces, *g.halos, *extents],
                   outputs=[self._rate])
         if self.viscous:
             self._nu_rate.zero_()
-            wp.launch(self.kv.max_viscous_rate, dim=dims, block_dim=bd, device=self.device,
+            self.launches.launch("max_viscous_rate", self.kv.max_viscous_rate, dims, block_dim=bd, device=self.device,
                       inputs=[self.w, self.visc, *self.faces, *g.halos, *extents], outputs=[self._nu_rate])
 
     def max_dt(self, cfl: float) -> float:
@@ -607,10 +609,10 @@ class FluidSolver:
         """One step with dt from the device clock (eq. 22 reduction -> clock_set_dt -> stages -> clock_advance);
         an idle step (dt 0: the stop time reached, an event due, a bad dt) leaves state, w and counters alone."""
         self._signal_rates()
-        wp.launch(self.k.clock_set_dt, dim=1, device=self.device, inputs=[self._rate, self._nu_rate],
+        self.launches.launch("clock_set_dt", self.k.clock_set_dt, 1, device=self.device, inputs=[self._rate, self._nu_rate],
                   outputs=[self.clock])
         self.step(state_in, state_out, 0.0, clock=True)
-        wp.launch(self.k.clock_advance, dim=1, device=self.device, inputs=[self.clock, self.dt_history])
+        self.launches.launch("clock_advance", self.k.clock_advance, 1, device=self.device, inputs=[self.clock, self.dt_history])
 
     def advance_on_clock(self, state: FluidState, spare: FluidState, *, t: float, t_end: float, t_event: float,
                          dt_max: float, tol: float, cfl: float, max_steps: int, graph_steps: int,
@@ -690,7 +692,7 @@ class FluidSolver:
         nk, nj, ni = g.interior_shape
         big = np.iinfo(np.int32).max
         self._bad.assign(np.array([big, nj, ni], dtype=np.int32))
-        wp.launch(self.k.find_bad_cell, dim=g.interior_shape, device=self.device,
+        self.launches.launch("find_bad_cell", self.k.find_bad_cell, g.interior_shape, device=self.device,
                   inputs=[q, self.w, self.nmat, self.dim, *g.halos], outputs=[self._bad])
         flat = int(self._bad.numpy()[0])
         if self.par:  # collective: every rank learns of a bad cell anywhere (global index, the smallest)
