@@ -42,6 +42,7 @@ import numpy as np
 import warp as wp
 
 from ..contracts import FluidView
+from ..kernels.launch import LaunchCache
 from ..kernels.particles import BODY_COLUMNS, kernels_for
 from .rigid import RigidBodies
 from .surface import Surface, integrate, probe_plan
@@ -92,6 +93,8 @@ class FluidCoupling:
         self.axisymmetric = geometry == "2d_axisymmetric"
         self.ramp_time = float(ramp_time)
         self._buffers = None  # sample()'s device arrays (_probe_buffers)
+        #: the recorded forcing and probe launches (kernels/launch.py; GPUCAV_RECORDED_LAUNCHES=0: plain wp.launch)
+        self.launches = LaunchCache()
 
     # ------------------------------------------------------------------ body -> fluid
     def strength(self, t: float) -> float:
@@ -108,10 +111,11 @@ class FluidCoupling:
         if self.previous is not None:
             self.previous(fluid, q, w, t, rhs)
         g = fluid.grid
-        wp.launch(self.k.add_body_forcing, dim=g.interior_shape, device=fluid.device,
-                  inputs=[w, fluid.nmat, fluid.dim, *self.centres, *g.halos, self.table, len(self.surfaces),
-                          fluid.real(self.strength(t) / self.eta), fluid.real(self.inset)],
-                  outputs=[rhs])
+        self.launches.launch("add_body_forcing", self.k.add_body_forcing, g.interior_shape, device=fluid.device,
+                             inputs=[w, fluid.nmat, fluid.dim, *self.centres, *g.halos, self.table,
+                                     len(self.surfaces), fluid.real(self.strength(t) / self.eta),
+                                     fluid.real(self.inset)],
+                             outputs=[rhs])
 
     def update_bodies(self, rb: RigidBodies) -> None:
         """Copy the bodies' pose and velocity into the device table the forcing kernel reads."""
@@ -155,9 +159,9 @@ class FluidCoupling:
         pts, p, mu, grad = self._probe_buffers(K)
         pts.assign(points.astype(self.np_real))
         n0, n1, n2 = (len(c) for c in self.centres_np)
-        wp.launch(self.k.sample_probes, dim=K, device=dev,
-                  inputs=[fl.w, self.visc, fl.nmat, fl.dim, *self.centres, n0, n1, n2, pts],
-                  outputs=[p, mu, grad])
+        self.launches.launch("sample_probes", self.k.sample_probes, K, device=dev,
+                             inputs=[fl.w, self.visc, fl.nmat, fl.dim, *self.centres, n0, n1, n2, pts],
+                             outputs=[p, mu, grad])
         G = grad.numpy().astype(float).reshape(K, 3, 3)
         if self.mirrors:  # du_c/dx_b at the mirror point of a reflected probe: M G M
             G = G * flip[:, :, None] * flip[:, None, :]
