@@ -51,6 +51,7 @@ def arg_key(v):
 
 
 _F64 = struct.Struct("<d")
+_BY_IDENTITY = frozenset((float, int, bool, wp.array))  # the same object packs the same (arrays: the same pointer)
 
 
 class LaunchCache:
@@ -79,20 +80,23 @@ class LaunchCache:
             wp.launch(kernel, dim=dim, inputs=inputs, outputs=outputs, device=device, **extra)
             return
         args = [*inputs, *outputs]
-        keys = [arg_key(v) for v in args]
         rec = self._sites.get(site)
         if rec is None or rec[0] is not kernel or rec[1] != device or rec[2] != block_dim or len(rec[4]) != len(args):
             cmd = wp.launch(kernel, dim=dim, inputs=list(inputs), outputs=list(outputs), device=device,
                             record_cmd=True, **extra)
-            self._sites[site] = [kernel, device, block_dim, dim, keys, args, cmd]
+            self._sites[site] = [kernel, device, block_dim, dim, [arg_key(v) for v in args], args, cmd]
             cmd.launch()
             return
-        old, refs, cmd = rec[4], rec[5], rec[6]
-        for i, key in enumerate(keys):
-            if key != old[i]:
-                cmd.set_param_at_index(i, args[i])
-                old[i] = key
-                refs[i] = args[i]  # held, so that an array's id stays its own
+        keys, refs, cmd = rec[4], rec[5], rec[6]
+        for i, v in enumerate(args):
+            r = refs[i]
+            if v is r and type(v) in _BY_IDENTITY:  # the held object itself, and one that cannot change in place
+                continue
+            key = arg_key(v)
+            if key != keys[i]:
+                cmd.set_param_at_index(i, v)
+                keys[i] = key
+            refs[i] = v  # held, so that an array's id stays its own
         if dim != rec[3]:
             cmd.set_dim(dim)
             rec[3] = dim
