@@ -143,6 +143,17 @@ MO)  # issue 19, after ba6e9d9 + 2f6c403 (~150 s): the overlapped MPI halo excha
   [[ -d .gpu/mpi ]] || { mkdir -p .gpu; ln -sfn /tmp/gpucav-mpi .gpu/mpi; }
   TAIL=40 step mpi_overlap_gpu 280 bash tools/mpi_overlap_gpu.sh
   ;;
+RL)  # recorded launches (kernels/launch.py LaunchCache, GPUCAV_RECORDED_LAUNCHES) on CUDA (~300 s): the gpu parity and
+     # device-clock tests with them on (the default; the clock path replays them inside its CUDA graph capture) and off,
+     # fig23 at 0.8 um (1.2M cells: 9.15 ms wall vs 3.60 ms device a step at 3830efd, H200) wall / device time and the
+     # in-process A/B of the host step (tools/step_profile.py --recorded ab: off and on timed in turns, best on / off)
+  RL23="fig23_particle_d20 --param cell=0.8e-6"
+  TAIL=8 step rl_par_on 150 $PT tests/test_gpu_parity.py tests/test_fluid_clock.py tests/test_launch_cache.py tests/test_recorded_launches.py
+  GPUCAV_RECORDED_LAUNCHES=0 TAIL=8 step rl_par_off 150 $PT tests/test_gpu_parity.py tests/test_fluid_clock.py
+  TAIL=12 step rl_kprof_on 90 python3 tools/kernel_profile.py $RL23 --steps 20 --warm 5
+  GPUCAV_RECORDED_LAUNCHES=0 TAIL=12 step rl_kprof_off 90 python3 tools/kernel_profile.py $RL23 --steps 20 --warm 5
+  TAIL=30 step rl_steps_ab 120 python3 tools/step_profile.py $RL23 --device cuda --steps 100 --recorded ab --rounds 3 --top 15 --json "$OUT/rl_steps_ab.json"
+  ;;
 D)  # long validation runs (issues 13, 14, 17); each keeps its summary under /tmp/runs
   TAIL=10 step fig07_study 280 python3 tools/fig07_grid_study.py --cells 128 256 --device cuda --state tests/data/fig07_bem_handoff_nodes.npz --out /tmp/runs/fig07_study
   TAIL=8 step fig18_96 150 $G run fig18_bubble_pressure_field --device cuda --no-progress --out /tmp/runs/fig18_96 --param cells=96
