@@ -75,3 +75,41 @@ def test_rayleigh_3d_far_field_bitwise_on_off(monkeypatch, device):
     assert {"clock_set_dt", "clock_memory_time", ("advance_far_field", "x_hi")} <= set(sv.launches._sites)
     assert on["steps"] > 3
     _same(on, off)
+
+
+@pytest.mark.parametrize("path", ["fused", "split", "split_lean", "split_x", "pencil"])
+@pytest.mark.parametrize("viscous", [False, True])
+def test_stage_paths_bitwise_on_off(monkeypatch, path, viscous):
+    """Every stage path (2D moving gas ellipse, no-slip walls with the quadratic ghost and a sliding wall, far
+    field and extrapolation sides; viscous: the split paths' viscous launches) gives the same state with the
+    recorded launches on and off after 6 host-loop steps, bit for bit."""
+    from dataclasses import replace
+
+    from test_fluid_conservation import _bubble_2d
+    from test_fluid_helpers import AIR, WATER_TILLOTSON
+
+    from gpucav.fluid.options import Boundary, BoundaryConfig, SlidingWall
+    from gpucav.fluid.solver import FluidSolver
+
+    if viscous and path == "fused":
+        pytest.skip("fused: no viscosity (set_path)")
+    bc = BoundaryConfig(x_lo=Boundary.NO_SLIP_WALL, x_hi=Boundary.FAR_FIELD, y_lo=Boundary.NO_SLIP_WALL,
+                        y_hi=Boundary.EXTRAPOLATION, no_slip_second_order=True,
+                        sliding_walls=(SlidingWall("y_lo", (3.0, 0.0, 0.0)),))
+    cfg = _bubble_2d(bc, n=16)
+    if viscous:
+        cfg = replace(cfg, viscous=True, materials=(replace(WATER_TILLOTSON, viscosity=1e-3),
+                                                    replace(AIR, viscosity=1.8e-5)))
+    out = {}
+    for on in (True, False):
+        monkeypatch.setenv(RECORDED_LAUNCHES_ENV, "1" if on else "0")
+        s = FluidSolver(cfg)
+        s.set_path(path)
+        st, other = s.initial_state(), s.new_state()
+        for _ in range(6):
+            s.step(st, other, s.max_dt(0.5))
+            st, other = other, st
+        assert s.launches.enabled is on
+        out[on] = (st.q.numpy().copy(), s.w.numpy().copy(), s.counters.numpy().copy())
+    for a, b in zip(out[True], out[False]):
+        assert a.tobytes() == b.tobytes()
