@@ -89,9 +89,9 @@ def test_sod_two_ranks_bitwise(sod):
     assert len(list((two / "checkpoints").glob("final.p*.h5"))) == 2
 
 
-@pytest.mark.parametrize("ranks", [1, 4])
-def test_restart_on_another_rank_count(sod, tmp_path, ranks):
-    """The two-rank checkpoint half-way, continued on 1 or 4 ranks, ends bitwise where the one-rank run ends."""
+@pytest.mark.parametrize("ranks", [4])  # (2 -> 1 rank too until 2026-12-25: the issue's 60 s budget of the
+def test_restart_on_another_rank_count(sod, tmp_path, ranks):  # multi-rank tests; test_mpi_nuclei.py restarts 2 -> 1)
+    """The two-rank checkpoint half-way, continued on 4 ranks, ends bitwise where the one-rank run ends."""
     one, two = sod
     out = run(ranks, "sod", tmp_path / "again", *SOD, "--set", "output.checkpoints=2",
               restart=two / "checkpoints" / "ckpt_0001.h5")
@@ -105,9 +105,12 @@ def test_viscous_3d_two_ranks_bitwise(tmp_path):
     side took the one-sided physical-wall rule (~3e-12 relative here, ~25 % of the local viscous force on a
     Taylor-Green field)."""
     visc = ["--set", "fluid.viscous=true", "--set", "fluid.materials.0.viscosity=0.5",
-            "--set", "fluid.materials.1.viscosity=0.05", "--set", "time.t_end=1e-7"]
-    one = run(1, "rayleigh_collapse_compressible_3d", tmp_path / "one", *R3D, *visc)
-    two = run(2, "rayleigh_collapse_compressible_3d", tmp_path / "two", *R3D, *visc)
+            "--set", "fluid.materials.1.viscosity=0.05"]
+    # 8^3 cells (blocks of 4 x 8 x 8) to R3D's t_end, 200 steps: was 12^3 to 1e-7 s (~2000 steps) for the same
+    # check, any non-zero viscous flux through the internal side must come out bitwise (the issue's 60 s budget)
+    grid = [x for a in range(3) for x in ("--set", f"fluid.axes.{a}.cells=8")]
+    one = run(1, "rayleigh_collapse_compressible_3d", tmp_path / "one", *R3D, *visc, *grid)
+    two = run(2, "rayleigh_collapse_compressible_3d", tmp_path / "two", *R3D, *visc, *grid)
     assert summary(two) == summary(one)
     assert np.array_equal(global_q(two / "checkpoints" / "final.h5"), global_q(one / "checkpoints" / "final.h5"))
 
@@ -135,8 +138,8 @@ def test_rayleigh_3d_four_ranks_bitwise(tmp_path, r3d_one):
     assert "fluid_00000.pvtr" in (four / "fluid.pvd").read_text()
 
 
-@pytest.mark.parametrize("ranks", [2, 4])
-def test_overlapped_halo_equals_blocking(ranks):
+@pytest.mark.parametrize("ranks", [4])  # (2 ranks too until 2026-12-25; 4 ranks split 1D grids 4 ways and 2D / 3D
+def test_overlapped_halo_equals_blocking(ranks):  # ones 2 x 2, with the edge and corner messages 2 ranks lack)
     """tests/mpi_halo_check.py on 2 and 4 ranks: the nonblocking exchange (edges and corners sent directly)
     leaves every padded cell as the blocking per-axis fill does, on 1D-3D grids with uneven blocks and periodic
     axes; and FluidSolver steps of sod and the 3D octant on every split path end bitwise in the same state with
@@ -148,15 +151,13 @@ def test_overlapped_halo_equals_blocking(ranks):
     assert len(lines) == 7 + 2 + 8 + 4 and "DIFFERENT" not in res.stdout, res.stdout
 
 
-def test_rayleigh_3d_two_ranks_blocking_and_overlapped(tmp_path, r3d_one):
-    """The same 2 x 1 x 1 run with the blocking exchange (fluid.halo_overlap=false) and the overlapped one: both
-    bitwise equal to one rank (summary and final state)."""
-    runs = {flag: run(2, "rayleigh_collapse_compressible_3d", tmp_path / flag, *R3D,
-                      "--set", f"fluid.halo_overlap={flag}") for flag in ("false", "true")}
-    for out in runs.values():
-        assert summary(out) == summary(r3d_one)
-        assert np.array_equal(global_q(out / "checkpoints" / "final.h5"),
-                              global_q(r3d_one / "checkpoints" / "final.h5"))
+def test_rayleigh_3d_two_ranks_blocking(tmp_path, r3d_one):
+    """The 2 x 1 x 1 run with the blocking exchange (fluid.halo_overlap=false) is bitwise equal to one rank
+    (summary and final state).  The overlapped exchange on 2 ranks: test_viscous_3d_two_ranks_bitwise (the default
+    exchange) and mpi_halo_check.py (overlapped vs blocking steps on every split path), on 4 ranks the test above."""
+    out = run(2, "rayleigh_collapse_compressible_3d", tmp_path / "blocking", *R3D, "--set", "fluid.halo_overlap=false")
+    assert summary(out) == summary(r3d_one)
+    assert np.array_equal(global_q(out / "checkpoints" / "final.h5"), global_q(r3d_one / "checkpoints" / "final.h5"))
 
 
 def test_halo_overlap_setting_is_checked(tmp_path):
