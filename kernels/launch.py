@@ -84,6 +84,8 @@ class LaunchCache:
         if rec is None or rec[0] is not kernel or rec[1] != device or rec[2] != block_dim or len(rec[4]) != len(args):
             cmd = wp.launch(kernel, dim=dim, inputs=list(inputs), outputs=list(outputs), device=device,
                             record_cmd=True, **extra)
+            if cmd is None:  # Warp records nothing for an empty launch (dim 0), which runs nothing: as wp.launch
+                return
             self._sites[site] = [kernel, device, block_dim, dim, [arg_key(v) for v in args], args, cmd]
             cmd.launch()
             return

@@ -104,3 +104,17 @@ def test_switch_and_keys(monkeypatch):
     assert arg_key(0.0) != arg_key(-0.0) and arg_key(math.nan) == arg_key(math.nan)
     assert arg_key(1) != arg_key(1.0) and arg_key(True) != arg_key(1)
     assert arg_key(wp.vec3(1.0, 2.0, 3.0)) != arg_key(wp.vec3(1.0, 2.0, 3.0))  # may change in place: always re-packed
+
+
+def test_an_empty_launch_first_is_a_no_op_then_records():
+    """dim 0 at a site's first call: wp.launch records nothing (it returns None) and runs nothing; the cache
+    does the same instead of failing, and the site records at its first non-empty launch (review, 2026-12-25:
+    FluidCoupling.sample with no probes)."""
+    x = wp.array(np.arange(3.0), dtype=wp.float64, device="cpu")
+    out = wp.zeros(3, dtype=wp.float64, device="cpu")
+    c = LaunchCache(enabled=True)
+    _run(c, 0, x, 2.0, 1.0, 0, out)
+    assert "site" not in c._sites
+    np.testing.assert_array_equal(out.numpy(), np.zeros(3))
+    np.testing.assert_array_equal(_run(c, 3, x, 2.0, 1.0, 0, out), np.array([1.0, 3.0, 5.0]))
+    assert "site" in c._sites

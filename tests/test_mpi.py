@@ -140,7 +140,7 @@ def test_rayleigh_3d_four_ranks_bitwise(tmp_path, r3d_one):
 
 @pytest.mark.parametrize("ranks", [4])  # (2 ranks too until 2026-12-25; 4 ranks split 1D grids 4 ways and 2D / 3D
 def test_overlapped_halo_equals_blocking(ranks):  # ones 2 x 2, with the edge and corner messages 2 ranks lack)
-    """tests/mpi_halo_check.py on 2 and 4 ranks: the nonblocking exchange (edges and corners sent directly)
+    """tests/mpi_halo_check.py on 4 ranks: the nonblocking exchange (edges and corners sent directly)
     leaves every padded cell as the blocking per-axis fill does, on 1D-3D grids with uneven blocks and periodic
     axes; and FluidSolver steps of sod and the 3D octant on every split path end bitwise in the same state with
     fluid.halo_overlap on as off, the overlapped ones through one pending exchange a stage."""
