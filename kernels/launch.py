@@ -13,7 +13,7 @@ def reduce_launch(shape, device) -> tuple[tuple[int, int], int | None, list[int]
     """(launch dim, block_dim, [ni, nj, ncell]) of a block-reduced kernel over cells of ``shape`` (nk, nj, ni), i
     fastest: blocks of REDUCE_BLOCK threads on CUDA; on the CPU, where Warp's tiles are one thread wide, blocks of
     one and block_dim None (the module's default: no second CPU build).  Used by the fluid's max_signal_rate /
-    max_viscous_rate and the nuclei's field_step_rates_near."""
+    max_viscous_rate."""
     nk, nj, ni = shape
     ncell = nk * nj * ni
     if wp.get_device(device).is_cuda:

@@ -1,13 +1,12 @@
-"""The source and step-rate kernels that read only the last deposit's near cells (kernels/nuclei/projection.py
-add_mixture_sources_near, field_step_rates_near; NucleiSolver.source / max_dt while ``_field_clean``) give bitwise
-what the full-grid kernels give.
+"""The source kernel that reads only the last deposit's near cells (kernels/nuclei/projection.py
+add_mixture_sources_near; NucleiSolver.source while ``_field_clean``) gives bitwise what the full-grid kernel gives.
 
 Outside the deposit's mask the field is +0 in every row, so the full source adds +-0 or +0 to each rhs entry there
-(a no-op except on -0, where the near kernel runs the full terms) and the full maxima meet only +0.  Set-up as
-tests/test_nuclei_deposit_near.py: a small walled grid, nuclei in a corner, a few coupled steps, so that the mask
-has cells on both sides.  Checked: (1) one source call on an rhs with -0, +0 and non-zero entries on both sides of
-the mask, at tau = 0 and tau > 0; (2) max_dt's three maxima; (3) coupled runs with the near kernels on and off stay
-bitwise equal (fluid q, nuclei R and dt) step for step."""
+(a no-op except on -0, where the near kernel runs the full terms).  Set-up as tests/test_nuclei_deposit_near.py: a
+small walled grid, nuclei in a corner, a few coupled steps, so that the mask has cells on both sides.  Checked:
+(1) one source call on an rhs with -0, +0 and non-zero entries on both sides of the mask, at tau = 0 and tau > 0;
+(2) coupled runs with the near kernel on and off stay bitwise equal (fluid q, nuclei R and dt) step for step.
+(A near-cell variant of max_dt's step-rate maxima was removed: no gain on the CPU or on an H200.)"""
 from __future__ import annotations
 
 import dataclasses
@@ -41,7 +40,7 @@ def coupled(case):
     return fl, nu
 
 
-def test_near_source_and_rates_bitwise_equal_full():
+def test_near_source_bitwise_equal_full():
     fl, nu = coupled(corner_case())
     s, t = nu.solver, 0.0
     for _ in range(3):
@@ -84,13 +83,6 @@ def test_near_source_and_rates_bitwise_equal_full():
         fi = full[:, h[2]:h[2] + N, h[1]:h[1] + N, h[0]:h[0] + N]
         k, j, i = far[0]
         assert fi[n, k, j, i] == 0.0 and not np.signbit(fi[n, k, j, i])
-    rates, limits = [], []
-    for on in (False, True):
-        s.near_kernels = on
-        s.max_dt()
-        rates.append(s.grid_rates.numpy().copy())
-        limits.append(s.limits)
-    assert rates[0].min() > 0 and rates[0].tobytes() == rates[1].tobytes() and limits[0] == limits[1]
     s.near_kernels = True
     # a loaded field (a restart) has no mask: the full kernels until the next deposit
     s.assign_field(field)

@@ -354,7 +354,7 @@ ZP)  # after Z: where fig28's float32 pit_radius goes on CUDA (par28: -1.81 % vs
   TAIL=8 step bench_coating 150 $G bench coating --device cuda --arg particles=1000000 --arg legacy=tools/bench_legacy --json "$OUT/bench_coating.json"
   TAIL=20 step nuclei_prof 200 python3 tools/nuclei_overhead_profile.py --device cuda --n 256 --count 1000000
   ;;
-NK)  # issue 11, next session (~300 s): 74dfd72's near-cell source / step-rate kernels on CUDA: their A/B against the
+NK)  # issue 11 (~130 s on an H200 at 3830efd): 74dfd72's near-cell source kernel on CUDA (its step-rate twin removed since, no gain): A/B against the
     # full-grid kernels on one state (bytes compared: the CUDA build's exactness; tests/test_nuclei_sources_near.py is CPU-only), the coupled nuclei gpu tests, then
     # the 1e4 / 1e6 bench with the near kernels and without (the same call, the same card)
   TAIL=30 step nuclei_ab 200 python3 tools/nuclei_overhead_profile.py --device cuda --n 256 --count 1000000 --steps 3 --ab 20 --json "$OUT/nuclei_ab.json"

@@ -109,12 +109,12 @@ class Meter:
 
 
 def ab_kernels(fl, nu, t: float, reps: int) -> dict:
-    """The source hook (one stage's call, on a copy of the fluid's rhs) and max_dt with NucleiSolver.near_kernels
-    off and on, interleaved: mean ms per call and whether both give the same bytes."""
+    """The source hook (one stage's call, on a copy of the fluid's rhs) with NucleiSolver.near_kernels off and on,
+    interleaved, and max_dt beside it (its kernel is the same either way since the near step-rate variant went):
+    mean ms per call and whether both sources give the same bytes."""
     s, v = nu.solver, nu.view
     q, base = fl.state.q, wp.clone(fl.solver.rhs)
     rhs = {on: wp.empty_like(base) for on in (False, True)}
-    rates = {}
     ms = collections.Counter()
     was = s.near_kernels
     for _ in range(reps):
@@ -126,15 +126,13 @@ def ab_kernels(fl, nu, t: float, reps: int) -> dict:
             s.source(v, q, v.w, t, rhs[on])
             wp.synchronize()
             t1 = time.perf_counter()
-            s.max_dt()  # (includes the read of its three maxima, in both)
+            s.max_dt()  # (includes the read of its three maxima)
             t2 = time.perf_counter()
             ms[f"source_{'near' if on else 'full'}"] += 1e3 * (t1 - t0) / reps
-            ms[f"max_dt_{'near' if on else 'full'}"] += 1e3 * (t2 - t1) / reps
-            rates[on] = s.grid_rates.numpy().copy()
+            ms["max_dt"] += 1e3 * (t2 - t1) / (2 * reps)
     s.near_kernels = was
     mask = s._near[0].numpy() if s._near is not None else np.zeros(1)
     return {"ms": dict(ms), "source_bitwise": rhs[False].numpy().tobytes() == rhs[True].numpy().tobytes(),
-            "rates_bitwise": rates[False].tobytes() == rates[True].tobytes(),
             "near_cell_fraction": float(mask.mean()), "field_clean": bool(s._field_clean)}
 
 

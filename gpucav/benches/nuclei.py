@@ -2,7 +2,7 @@
 
 ``run_bench(device, nuclei=(10**4, 10**5, 10**6, 10**7), n=256, steps=10, precision="float32",
 kernel_width=1.0, R_median=0.3e-6, ln_sigma=0.5, p_eq=1.0e6, near_kernels=True)`` (near_kernels=False: the
-full-grid source and step-rate kernels, NucleiSolver.near_kernels, for an A/B timing).
+full-grid source kernel, NucleiSolver.near_kernels, for an A/B timing).
 
 Set-up (``bench_case``): an n^3 water grid of dx = 15.625 um (L = n dx: 4 mm at n = 256; the same dx at every n,
 so a count N on n^3 has the per-cell density of N (256 / n)^3 on 256^3), far field all round at 1 bar, time.cfl
@@ -158,7 +158,7 @@ def _one_count(device, dev, n, count, steps, precision, kernel_width, R_median, 
     nu = make_nuclei(case, device)
     nu.couple(fl)  # as build_simulation: the source hook is in place before the first step
     s = nu.solver
-    s.near_kernels = bool(near_kernels)  # False: the full-grid source / step-rate kernels (the A/B baseline)
+    s.near_kernels = bool(near_kernels)  # False: the full-grid source kernel (the A/B baseline)
     t = 0.0
     lead = 0
 

@@ -8,8 +8,8 @@ Works on arrays and option sections (no Case).  Per coupled step (gpucav.simulat
                   the samples at t and t + dt (so dp_enc/dt, the Keller-Miksis term, is the secant slope)
     deposit()     void fraction, its rate and the drag/lift reaction on the grid (fixed-order gather)
     source(...)   the fluid's SourceHook: the deposited field as volumetric sources (kernels/nuclei/projection.py);
-                  while the field is the last deposit's, source and max_dt read it (and q, w) only in the
-                  deposit's near cells, bitwise the full-grid kernels (tests/test_nuclei_sources_near.py)
+                  while the field is the last deposit's, it reads the field (and q, w) only in the deposit's
+                  near cells, bitwise the full-grid kernel (tests/test_nuclei_sources_near.py)
 
 Determinism: the deposit sorts the nuclei by home cell (Warp's radix sort, stable) and each cell sums its
 neighbours' nuclei in (cell, sorted position) order; the only atomics are integer counters and float
@@ -25,7 +25,6 @@ import numpy as np
 import warp as wp
 
 from ..kernels.nuclei import NFIELD, kernels_for
-from ..kernels.launch import reduce_launch
 from ..kernels.nuclei.projection import SCAP, deposit_rows_alloc
 from .options import NucleiConfig, StepLimit
 
@@ -94,11 +93,10 @@ class NucleiSolver:
         self.maxima = z(wp.int32, 1)
         self._near = self._lb = None  # deposit's grid masks (cells near a nucleus) and row bounds (first call)
         # the field is the last deposit's (NucleiSolver.deposit), so outside _near[0] it is +0 in every row: source
-        # and max_dt then read the field (and q, w) only near the nuclei (add_mixture_sources_near,
-        # field_step_rates_near; bitwise the full kernels).  False until a deposit, after a field is loaded
+        # then reads the field (and q, w) only near the nuclei (add_mixture_sources_near; bitwise the full kernel).  False until a deposit, after a field is loaded
         # (assign_field), and in the subclasses whose deposit makes no mask (r-z, MPI blocks)
         self._field_clean = False
-        self.near_kernels = True  # False: always the full-grid source / step-rate kernels (A/B tests and timings)
+        self.near_kernels = True  # False: always the full-grid source kernel (A/B tests and timings)
         self.gather_rows, self._gather_width = None, 0  # the deposit's per-nucleus rows in gather order
         self._diffs = None  # the sample's per-cell differences (cell_differences)
         self.rate = z(f64, 1)
@@ -345,14 +343,10 @@ class NucleiSolver:
         else:
             self.grid_rates.zero_()
             f = self.field
-            near = self._near_mask()
-            if near is None:
-                wp.launch(self.k.field_step_rates, dim=tuple(f.shape[1:]), device=self.device,
-                          inputs=[f, float(c.alpha_max)], outputs=[self.grid_rates])
-            else:  # the same maxima, from the mask's cells and one atomic max a block (the kernel's docstring)
-                dims, bd, ext = reduce_launch(tuple(f.shape[1:]), self.device)
-                wp.launch(self.k.field_step_rates_near, dim=dims, block_dim=bd, device=self.device,
-                          inputs=[f, near, float(c.alpha_max), *ext], outputs=[self.grid_rates])
+            # (the full grid: a near-cell, block-reduced variant gave the same bits but no gain, 0.53 -> 0.55 ms on
+            # an H200 at 1e6 nuclei and 256^3, 3830efd, slower on the CPU; removed)
+            wp.launch(self.k.field_step_rates, dim=tuple(f.shape[1:]), device=self.device,
+                      inputs=[f, float(c.alpha_max)], outputs=[self.grid_rates])
             a1, a2, kr = (self._global_max(float(v)) for v in self.grid_rates.numpy())
             om = self.liquid.c * math.sqrt(kr)
             # |alpha'| dt + |alpha''| dt^2 / 2 = C, the positive root (written without cancellation)

@@ -108,40 +108,6 @@ def build(real, ns, max_registers=None) -> None:
         wp.atomic_max(out, 2, f64(4.0) * f64(3.141592653589793) * field[6, k, j, i] / (f64(1.0) - al))
 
     @wp.kernel(module=M, enable_backward=False)
-    def field_step_rates_near(field: wp.array4d(dtype=f64), near: wp.array3d(dtype=wp.uint8), alpha_max: f64,
-                              nx: int, ny: int, ncell: int, out: wp.array(dtype=f64)):
-        """field_step_rates' three maxima, bitwise, over the cells of ``near`` only and with one atomic_max per block
-        and quantity instead of three per cell (gpucav.kernels.launch.reduce_launch: launch dim (blocks, B),
-        block_dim B; thread (b, l) takes flat cell b B + l, i fastest; cells past ``ncell`` give 0).  Exact: ``near`` is the last deposit's
-        mask, outside which that deposit wrote +0 to every row, so those cells' three values are +0, which changes
-        no maximum preset to 0, and a maximum does not depend on the order in which it is taken (for a field without
-        NaN: Warp's fmax-based max, tile_max and atomic_max skip NaN, as the fluid's block-reduced max_signal_rate
-        relies on, but a NaN in the field comes only from a broken nucleus, which stops the run).  NucleiSolver.max_dt
-        uses it while the field is the last deposit's (NucleiSolver._field_clean)."""
-        b, lane = wp.tid()
-        c = b * wp.block_dim() + lane
-        r0 = f64(0.0)
-        r1 = f64(0.0)
-        r2 = f64(0.0)
-        if c < ncell:
-            row = c / nx
-            i = c - row * nx
-            j = row % ny
-            k = row / ny
-            if near[k, j, i] != wp.uint8(0):
-                r0 = wp.abs(field[1, k, j, i])
-                r1 = wp.abs(field[5, k, j, i])
-                al = wp.min(wp.max(field[0, k, j, i], f64(0.0)), alpha_max)
-                r2 = f64(4.0) * f64(3.141592653589793) * field[6, k, j, i] / (f64(1.0) - al)
-        t0 = wp.tile_max(wp.tile(r0))
-        t1 = wp.tile_max(wp.tile(r1))
-        t2 = wp.tile_max(wp.tile(r2))
-        if lane == 0:
-            wp.atomic_max(out, 0, t0[0])
-            wp.atomic_max(out, 1, t1[0])
-            wp.atomic_max(out, 2, t2[0])
-
-    @wp.kernel(module=M, enable_backward=False)
     def prepare_nuclei(pos: wp.array(dtype=wp.vec3d), R: wp.array(dtype=f64), Rd: wp.array(dtype=f64),
                        active: wp.array(dtype=wp.int32), lo: wp.vec3d, dx: wp.vec3d, n: wp.vec3i,
                        factor: f64, smax: int,
